@@ -1,0 +1,318 @@
+//! The pipeline from a [`Design`] to an annotated sheet:
+//! template -> components -> net -> folded state -> model.
+//!
+//! ```
+//! let src = cutfold::template::Source::reference();
+//! let design = cutfold::template::load(&src, &[]).unwrap();
+//! let built = cutfold::build::build(&design).unwrap();
+//! let t = built.prediction.t_osc_s.unwrap();
+//! assert!((t - 4.255).abs() < 0.01);
+//! ```
+
+use crate::components::{
+    self, actuator_anchors::ActuatorAnchors, beam_frame::BeamFrame,
+    biased_contact::BiasedContact, Component, Context,
+};
+use crate::compose::{Assembly, Part};
+use crate::error::BuildError;
+use crate::folded::Folded;
+use crate::geom::Contour;
+use crate::model::{self, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
+use crate::sheet::{Label, Layer, Sheet};
+use crate::template::Design;
+use glam::DVec3;
+use kurbo::Point;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One actuator as built.
+#[derive(Clone, Debug, Serialize)]
+pub struct ActuatorSpan {
+    /// Site at the beam end (`part.site`).
+    pub from: String,
+    /// Site at the contact end.
+    pub to: String,
+    /// Distance between the anchors in the folded state, mm.
+    pub length_mm: f64,
+}
+
+/// Quantities read off the folded sheet.
+#[derive(Clone, Debug, Serialize)]
+pub struct FoldedReport {
+    /// Clamp span the walls give the beam, mm.
+    pub clamp_span_mm: f64,
+    /// Actuators between their anchors.
+    pub actuators: Vec<ActuatorSpan>,
+    /// Beam precompression L0 − S, mm.
+    pub precompression_mm: f64,
+    /// Arch rise h, mm.
+    pub rise_mm: f64,
+}
+
+/// A built design: sheet, folded state and prediction.
+#[derive(Clone, Debug)]
+pub struct Built {
+    /// The design as loaded.
+    pub design: Design,
+    /// Part parameters with every default filled in, by part name.
+    pub parts: BTreeMap<String, serde_json::Value>,
+    /// The flat net, annotated.
+    pub sheet: Sheet,
+    /// Face transforms of the folded state.
+    pub folded: Folded,
+    /// What the folded state gives the model.
+    pub folded_report: FoldedReport,
+    /// Model inputs.
+    pub inputs: Inputs,
+    /// Model output.
+    pub prediction: Prediction,
+}
+
+enum Kind {
+    Frame(BeamFrame),
+    Contact(BiasedContact),
+    Anchors(ActuatorAnchors),
+}
+
+fn kind_of(name: &str, table: &toml::Table) -> Result<Kind, BuildError> {
+    let kind = table.get("kind").and_then(|v| v.as_str()).unwrap_or("");
+    let wrap = |e| components::param_error(name, e);
+    Ok(match kind {
+        BeamFrame::KIND => Kind::Frame(components::params(table).map_err(wrap)?),
+        BiasedContact::KIND => Kind::Contact(components::params(table).map_err(wrap)?),
+        ActuatorAnchors::KIND => Kind::Anchors(components::params(table).map_err(wrap)?),
+        other => {
+            return Err(BuildError::Parameter {
+                key: format!("parts.{name}.kind"),
+                message: format!(
+                    "unknown component kind {other:?}; expected one of {}",
+                    components::KINDS.join(", ")
+                ),
+            })
+        }
+    })
+}
+
+/// Builds the sheet and its prediction.
+pub fn build(design: &Design) -> Result<Built, BuildError> {
+    let a = &design.actuator;
+    let mut kinds: Vec<(String, Kind)> = Vec::new();
+    for (name, table) in &design.parts {
+        kinds.push((name.clone(), kind_of(name, table)?));
+    }
+    let frames: Vec<&(String, Kind)> = kinds
+        .iter()
+        .filter(|(_, k)| matches!(k, Kind::Frame(_)))
+        .collect();
+    let (frame_name, frame) = match frames.as_slice() {
+        [(n, Kind::Frame(f))] => (n.clone(), f.clone()),
+        _ => {
+            return Err(BuildError::Parameter {
+                key: "parts".into(),
+                message: format!(
+                    "a design needs exactly one part of kind beam-frame, found {}",
+                    frames.len()
+                ),
+            })
+        }
+    };
+    let ctx = Context {
+        actuator_length_mm: [a.length_mm, a.second_length_mm.unwrap_or(a.length_mm)],
+        thickness_mm: design.material.thickness_mm,
+        actuator_height_mm: frame.centre_height_mm(),
+    };
+    let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
+    let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
+    let mut anchors: Vec<(String, ActuatorAnchors)> = Vec::new();
+    for (name, kind) in &kinds {
+        let (json, checked) = match kind {
+            Kind::Frame(p) => (to_json(BeamFrame::KIND, p), p.validate(&ctx).map(|_| p.build(&ctx))),
+            Kind::Contact(p) => (
+                to_json(BiasedContact::KIND, p),
+                p.validate(&ctx).map(|_| p.build(&ctx)),
+            ),
+            Kind::Anchors(p) => {
+                anchors.push((name.clone(), p.clone()));
+                (
+                    to_json(ActuatorAnchors::KIND, p),
+                    p.validate(&ctx).map(|_| p.build(&ctx)),
+                )
+            }
+        };
+        resolved.insert(name.clone(), json);
+        let part = checked.map_err(|e| components::param_error(name, e))?;
+        built_parts.insert(name.clone(), part);
+    }
+
+    let root = built_parts.remove(&frame_name).expect("frame built");
+    let mut asm = Assembly::new(&frame_name, root);
+    for (i, j) in design.joins.iter().enumerate() {
+        let (pp, pport) = j.parent.split_once('.').unwrap_or((&j.parent, ""));
+        let (cp, cport) = j.child.split_once('.').unwrap_or((&j.child, ""));
+        let child = built_parts.remove(cp).ok_or_else(|| BuildError::Parameter {
+            key: format!("joins[{i}].child"),
+            message: if asm.part_names().contains(&cp) {
+                format!("part `{cp}` is already placed; each part joins once")
+            } else {
+                format!("no part named `{cp}` in [parts]")
+            },
+        })?;
+        asm.attach(pp, pport, cp, child, cport, j.fold_deg, j.offset_mm)?;
+    }
+    for (name, part) in &built_parts {
+        if !part.faces.is_empty() {
+            return Err(BuildError::Parameter {
+                key: format!("parts.{name}"),
+                message: format!("part `{name}` is not joined to the sheet: add a [[joins]] entry"),
+            });
+        }
+    }
+    let mut spans: Vec<[String; 2]> = Vec::new();
+    for (owner, an) in &anchors {
+        let mut done: Vec<String> = Vec::new();
+        for span in &an.spans {
+            for site in span {
+                if done.contains(site) {
+                    continue;
+                }
+                let r = an.hole_diameter_mm / 2.0;
+                asm.add_hole_at_site(owner, "tie", site, |p| Contour::circle(p, r))?;
+                done.push(site.clone());
+            }
+            spans.push(span.clone());
+        }
+    }
+    let mut sheet = asm.build(&design.design.name)?;
+    let folded = Folded::fold(&sheet);
+
+    let site3 = |name: &str| -> Result<DVec3, BuildError> {
+        let s = sheet
+            .site(name)
+            .ok_or_else(|| BuildError::UnknownSite(name.to_string()))?;
+        Ok(folded.point(s.face, s.at))
+    };
+    let mut actuators = Vec::new();
+    for [from, to] in &spans {
+        let d = site3(from)?.distance(site3(to)?);
+        actuators.push(ActuatorSpan {
+            from: from.clone(),
+            to: to.clone(),
+            length_mm: d,
+        });
+    }
+    if actuators.is_empty() {
+        return Err(BuildError::Parameter {
+            key: "parts".into(),
+            message: "a design needs an actuator-anchors part with at least one span".into(),
+        });
+    }
+    let clamp_span = clamp_span_mm(&sheet, &folded, &frame_name, &frame)?;
+    let geometry = BeamGeometry {
+        span_mm: clamp_span,
+        flat_length_mm: frame.flat_length_mm,
+        width_mm: frame.beam_width_mm,
+        thickness_mm: design.material.thickness_mm,
+        youngs_modulus_mpa: design.material.youngs_modulus_mpa,
+    };
+    let l1 = actuators[0].length_mm;
+    let l2 = actuators.get(1).map_or(l1, |s| s.length_mm);
+    let derived = DerivedGeometry {
+        actuator_length_mm: [l1, l2],
+        switches: frame.switches.min(actuators.len() as u32),
+        beam: geometry,
+    };
+    let inputs = model::resolve(design, &derived);
+    let prediction = model::predict(&inputs);
+    annotate(&mut sheet, design, &prediction);
+    Ok(Built {
+        design: design.clone(),
+        parts: resolved,
+        folded_report: FoldedReport {
+            clamp_span_mm: clamp_span,
+            actuators,
+            precompression_mm: geometry.precompression_mm(),
+            rise_mm: geometry.rise_mm(),
+        },
+        sheet,
+        folded,
+        inputs,
+        prediction,
+    })
+}
+
+fn to_json<T: Serialize>(kind: &str, p: &T) -> serde_json::Value {
+    let mut v = serde_json::to_value(p).unwrap_or(serde_json::Value::Null);
+    if let serde_json::Value::Object(m) = &mut v {
+        m.insert("kind".into(), serde_json::Value::String(kind.into()));
+    }
+    v
+}
+
+/// Distance from the beam's root clamp along the beam to wall 2's plane in
+/// the folded state, mm: the clamp span the walls give the beam.
+fn clamp_span_mm(
+    sheet: &Sheet,
+    folded: &Folded,
+    frame: &str,
+    params: &BeamFrame,
+) -> Result<f64, BuildError> {
+    let face = |n: &str| {
+        sheet
+            .face_index(frame, n)
+            .ok_or_else(|| BuildError::UnknownSite(format!("{frame}.{n}")))
+    };
+    let (beam, wall2) = (face("beam")?, face("wall_2")?);
+    let fold = sheet
+        .folds
+        .iter()
+        .find(|f| f.faces.contains(&beam) && f.faces.contains(&face("root_tab").unwrap_or(usize::MAX)))
+        .ok_or_else(|| BuildError::UnknownSite(format!("{frame}.beam root fold")))?;
+    let root = folded.point(beam, fold.a.midpoint(fold.b));
+    // Beam axis: from the root fold toward the far end in the flat, folded.
+    let tip = folded.point(beam, fold.a.midpoint(fold.b) + kurbo::Vec2::new(params.flat_length_mm, 0.0));
+    let dir = (tip - root).normalize();
+    let n2 = folded.normal(wall2);
+    let p2 = folded.point(wall2, sheet.faces[wall2].outline.vertices[0].p);
+    let denom = n2.dot(dir);
+    if denom.abs() < 1e-9 {
+        return Err(BuildError::Parameter {
+            key: format!("parts.{frame}.wall_fold_deg"),
+            message: "the beam runs parallel to wall 2 once folded; it cannot be clamped".into(),
+        });
+    }
+    Ok((n2.dot(p2 - root) / denom).abs())
+}
+
+/// Writes the prediction onto the ANNOTATE layer, below the sheet.
+fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction) {
+    let bb = sheet.bounding_box();
+    let h = 3.0;
+    let mut lines = vec![format!(
+        "{} - cutfold {} - {} film {} mm",
+        design.design.name,
+        env!("CARGO_PKG_VERSION"),
+        design.material.film,
+        design.material.thickness_mm
+    )];
+    match p.t_osc_s {
+        Some(t) => lines.push(format!(
+            "predicted period {:.3} s at {:.3} A ({} model, {}); oscillates above {:.4} A",
+            t, p.current_a, p.model, design.environment.preset, p.i_min_a
+        )),
+        None => {
+            lines.push(format!(
+                "WILL NOT OSCILLATE at {:.3} A (threshold {:.4} A):",
+                p.current_a, p.i_min_a
+            ));
+            lines.extend(p.reasons.iter().cloned());
+        }
+    }
+    for (k, text) in lines.into_iter().enumerate() {
+        sheet.labels.push(Label {
+            text,
+            at: Point::new(bb.x0, bb.y0 - 6.0 - k as f64 * (h * 1.6)),
+            height_mm: h,
+            layer: Layer::Annotate,
+        });
+    }
+}

@@ -1,0 +1,84 @@
+//! The JSON report: design, sheet size, prediction, model inputs, folded
+//! geometry and every parameter. Floats are rounded to 10 significant
+//! digits so last-bit differences of a platform's maths library never
+//! change the file.
+
+use super::Page;
+use crate::build::Built;
+use serde_json::{json, Value};
+
+/// The report as a JSON value.
+pub fn report(built: &Built) -> Value {
+    let page = Page::of(built);
+    let p = &built.prediction;
+    let s = &built.sheet;
+    let loops = s.boundary_loops();
+    let cut_mm: f64 = loops.iter().map(|c| c.perimeter_mm()).sum::<f64>()
+        + s.holes.iter().map(|h| h.contour.perimeter_mm()).sum::<f64>();
+    let mut parameters = serde_json::to_value(&built.design).unwrap_or(Value::Null);
+    if let Value::Object(m) = &mut parameters {
+        m.insert("parts".into(), serde_json::to_value(&built.parts).unwrap_or(Value::Null));
+    }
+    let v = json!({
+        "design": built.design.design.name,
+        "tool": {"name": "cutfold", "version": env!("CARGO_PKG_VERSION")},
+        "sheet": {
+            "width_mm": page.width_mm(),
+            "height_mm": page.height_mm(),
+            "faces": s.faces.len(),
+            "folds": s.folds.len(),
+            "holes": s.holes.len(),
+            "outer_contours": loops.iter().filter(|c| c.is_ccw()).count(),
+            "cut_length_mm": cut_mm,
+        },
+        "period": p,
+        "model_inputs": built.inputs,
+        "folded": built.folded_report,
+        "parameters": parameters,
+    });
+    round(v)
+}
+
+/// The report as pretty-printed text with a final newline.
+pub fn to_string(built: &Built) -> String {
+    let mut s = serde_json::to_string_pretty(&report(built)).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
+/// The compact text embedded in the SVG `<metadata>`: design, tool,
+/// prediction and parameters.
+pub fn metadata_string(built: &Built) -> String {
+    let r = report(built);
+    let keep = json!({
+        "design": r["design"],
+        "tool": r["tool"],
+        "period": {
+            "t_osc_s": r["period"]["t_osc_s"],
+            "i_min_a": r["period"]["i_min_a"],
+            "current_a": r["period"]["current_a"],
+            "oscillates": r["period"]["oscillates"],
+            "model": r["period"]["model"],
+        },
+        "parameters": r["parameters"],
+    });
+    serde_json::to_string(&keep).unwrap_or_default()
+}
+
+/// Rounds every float to 10 significant digits; non-finite numbers cannot
+/// occur (serde_json writes them as null).
+pub fn round(v: Value) -> Value {
+    match v {
+        Value::Number(n) if n.is_f64() => {
+            let f = n.as_f64().unwrap_or(0.0);
+            if f == 0.0 || !f.is_finite() {
+                return json!(0.0);
+            }
+            let r: f64 = format!("{:.9e}", f).parse().unwrap_or(f);
+            json!(r)
+        }
+        Value::Array(a) => Value::Array(a.into_iter().map(round).collect()),
+        Value::Object(m) => Value::Object(m.into_iter().map(|(k, v)| (k, round(v))).collect()),
+        other => other,
+    }
+}

@@ -1,0 +1,30 @@
+//! # cutfold
+//!
+//! Parametric designs of origami-inspired, electronics-free robots turned
+//! into cutter-ready sheets, annotated with the predicted oscillation period.
+//!
+//! The data flows one way:
+//! [`template`] -> [`components`] -> [`compose`] (the net, [`sheet`]) ->
+//! [`folded`] state -> [`model`] -> [`export`].
+//!
+//! ```
+//! use cutfold::{build, template};
+//! let design = template::load(&template::Source::reference(), &["supply.current_a=0.58".into()]).unwrap();
+//! let built = build::build(&design).unwrap();
+//! assert!(built.prediction.oscillates);
+//! let svg = cutfold::export::svg::to_string(&built, &Default::default());
+//! assert!(svg.contains("inkscape:label=\"CUT_OUTER\""));
+//! ```
+
+pub mod build;
+pub mod components;
+pub mod compose;
+pub mod error;
+pub mod export;
+pub mod folded;
+pub mod geom;
+pub mod model;
+pub mod sheet;
+pub mod template;
+
+pub use error::Error;

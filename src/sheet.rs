@@ -1,0 +1,314 @@
+//! The flat sheet: a net of faces joined by folds, plus holes, engrave marks
+//! and labels. Built by [`crate::compose::Assembly::build`]; read by the
+//! fabrication passes and the exporters.
+//!
+//! Every edge of every face is either shared with exactly one other face
+//! (a fold, or a flat join) or lies on the sheet boundary and is cut. The
+//! boundary is chained from the unshared edges, so no segment is ever cut
+//! twice.
+
+use crate::geom::{point_key, Contour, Segment};
+use kurbo::Point;
+use std::collections::BTreeMap;
+
+/// An operation layer, in both SVG and DXF.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Layer {
+    /// Holes and slots: cut first.
+    CutInner,
+    /// The sheet's outline: cut last, so the part stays in place while inner
+    /// cuts run.
+    CutOuter,
+    /// Mountain folds (fold angle < 0).
+    FoldMountain,
+    /// Valley folds (fold angle > 0).
+    FoldValley,
+    /// Marks the user must see on the part: pads, glue zones, labels.
+    Engrave,
+    /// Information only, never cut.
+    Annotate,
+}
+
+impl Layer {
+    /// All layers in document order.
+    pub const ALL: [Layer; 6] = [
+        Layer::CutInner,
+        Layer::CutOuter,
+        Layer::FoldMountain,
+        Layer::FoldValley,
+        Layer::Engrave,
+        Layer::Annotate,
+    ];
+
+    /// Layer name as it appears in SVG and DXF.
+    pub fn name(self) -> &'static str {
+        match self {
+            Layer::CutInner => "CUT_INNER",
+            Layer::CutOuter => "CUT_OUTER",
+            Layer::FoldMountain => "FOLD_MOUNTAIN",
+            Layer::FoldValley => "FOLD_VALLEY",
+            Layer::Engrave => "ENGRAVE",
+            Layer::Annotate => "ANNOTATE",
+        }
+    }
+
+    /// Laser preset colour, `#RRGGBB`.
+    pub fn rgb(self) -> &'static str {
+        match self {
+            Layer::CutOuter => "#FF0000",
+            Layer::CutInner => "#FF00FF",
+            Layer::FoldValley => "#0000FF",
+            Layer::FoldMountain => "#00FF00",
+            Layer::Engrave => "#000000",
+            Layer::Annotate => "#FFFF00",
+        }
+    }
+
+    /// AutoCAD colour index matching [`Layer::rgb`].
+    pub fn aci(self) -> u8 {
+        match self {
+            Layer::CutOuter => 1,
+            Layer::CutInner => 6,
+            Layer::FoldValley => 5,
+            Layer::FoldMountain => 3,
+            Layer::Engrave => 7,
+            Layer::Annotate => 2,
+        }
+    }
+}
+
+/// A rigid plate of the net.
+#[derive(Clone, Debug)]
+pub struct Face {
+    /// Instance name of the part the face belongs to (e.g. `contact_right`).
+    pub part: String,
+    /// Face name within its part (e.g. `post`).
+    pub name: String,
+    /// Outline, counter-clockwise, mm.
+    pub outline: Contour,
+}
+
+/// A fold between two faces.
+#[derive(Clone, Debug)]
+pub struct Fold {
+    /// Fold line start, mm.
+    pub a: Point,
+    /// Fold line end, mm.
+    pub b: Point,
+    /// Fold angle in the assembled state, degrees: valley positive,
+    /// mountain negative.
+    pub angle_deg: f64,
+    /// The two faces it joins (indices into [`Sheet::faces`]).
+    pub faces: [usize; 2],
+    /// Part that declared the fold (a join between parts names the child).
+    pub part: String,
+}
+
+/// A hole or slot cut inside one face.
+#[derive(Clone, Debug)]
+pub struct Hole {
+    /// Part instance name.
+    pub part: String,
+    /// What the hole is for (e.g. `tie`, `pass`).
+    pub name: String,
+    /// Face the hole lies in.
+    pub face: usize,
+    /// Contour, mm.
+    pub contour: Contour,
+}
+
+/// A closed mark on the ENGRAVE layer (conductive pad, glue zone).
+#[derive(Clone, Debug)]
+pub struct Mark {
+    /// Part instance name.
+    pub part: String,
+    /// What the zone is (e.g. `pad`, `glue`).
+    pub name: String,
+    /// Contour, mm.
+    pub contour: Contour,
+}
+
+/// A line of text.
+#[derive(Clone, Debug)]
+pub struct Label {
+    /// The text.
+    pub text: String,
+    /// Baseline start, mm.
+    pub at: Point,
+    /// Cap height, mm.
+    pub height_mm: f64,
+    /// Engrave (on the part) or annotate (never cut).
+    pub layer: Layer,
+}
+
+/// A point the assembly refers to by name, such as an actuator tie point.
+#[derive(Clone, Debug)]
+pub struct Site {
+    /// `part.site`, e.g. `frame.centre`.
+    pub name: String,
+    /// Face it lies on.
+    pub face: usize,
+    /// Position in the flat sheet, mm.
+    pub at: Point,
+}
+
+/// The flat net.
+#[derive(Clone, Debug, Default)]
+pub struct Sheet {
+    /// Design name (output file stem).
+    pub design: String,
+    /// Faces; face 0 is the root of the fold tree.
+    pub faces: Vec<Face>,
+    /// Folds between faces.
+    pub folds: Vec<Fold>,
+    /// Pairs of faces joined flat (same plate split for bookkeeping).
+    pub flat_joins: Vec<[usize; 2]>,
+    /// Holes and slots.
+    pub holes: Vec<Hole>,
+    /// Engrave zones.
+    pub marks: Vec<Mark>,
+    /// Text.
+    pub labels: Vec<Label>,
+    /// Named points.
+    pub sites: Vec<Site>,
+}
+
+/// Where an edge of a face stands in the net.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum EdgeKind {
+    /// On the sheet boundary: cut.
+    Boundary,
+    /// Shared with another face along the fold with this index.
+    Fold(usize),
+    /// Shared with another face without a fold.
+    Flat,
+}
+
+impl Sheet {
+    /// Bounding box of all faces, mm.
+    pub fn bounding_box(&self) -> kurbo::Rect {
+        let mut it = self.faces.iter().map(|f| f.outline.bounding_box());
+        let first = it.next().unwrap_or(kurbo::Rect::ZERO);
+        it.fold(first, |a, b| a.union(b))
+    }
+
+    /// Classifies every face edge, in face order then edge order.
+    pub fn classify_edges(&self) -> Vec<(usize, Segment, EdgeKind)> {
+        // Edge key: the ordered pair of end-point keys.
+        type Key = ((i64, i64), (i64, i64));
+        let mut seen: BTreeMap<Key, usize> = BTreeMap::new();
+        for (fi, f) in self.faces.iter().enumerate() {
+            for s in f.outline.segments() {
+                seen.insert((point_key(s.a), point_key(s.b)), fi);
+            }
+        }
+        let mut fold_of: BTreeMap<Key, usize> = BTreeMap::new();
+        for (i, fold) in self.folds.iter().enumerate() {
+            let (ka, kb) = (point_key(fold.a), point_key(fold.b));
+            fold_of.insert((ka, kb), i);
+            fold_of.insert((kb, ka), i);
+        }
+        let mut out = Vec::new();
+        for (fi, f) in self.faces.iter().enumerate() {
+            for s in f.outline.segments() {
+                let (ka, kb) = (point_key(s.a), point_key(s.b));
+                let kind = match seen.get(&(kb, ka)) {
+                    Some(&other) if other != fi && s.is_line() => match fold_of.get(&(ka, kb)) {
+                        Some(&i) => EdgeKind::Fold(i),
+                        None => EdgeKind::Flat,
+                    },
+                    _ => EdgeKind::Boundary,
+                };
+                out.push((fi, s, kind));
+            }
+        }
+        out
+    }
+
+    /// The cut boundary of the net chained into closed loops.
+    ///
+    /// Loops that run counter-clockwise are outlines of a connected piece;
+    /// clockwise loops are openings enclosed by faces (cut as inner contours).
+    pub fn boundary_loops(&self) -> Vec<Contour> {
+        let edges: Vec<Segment> = self
+            .classify_edges()
+            .into_iter()
+            .filter(|e| e.2 == EdgeKind::Boundary)
+            .map(|e| e.1)
+            .collect();
+        // Start-point key -> edge indices (a vertex can start two boundary
+        // edges where two pieces touch at a corner; take them in order).
+        let mut by_start: BTreeMap<(i64, i64), Vec<usize>> = BTreeMap::new();
+        for (i, e) in edges.iter().enumerate() {
+            by_start.entry(point_key(e.a)).or_default().push(i);
+        }
+        let mut used = vec![false; edges.len()];
+        let mut loops = Vec::new();
+        for start in 0..edges.len() {
+            if used[start] {
+                continue;
+            }
+            let mut contour = Contour {
+                vertices: Vec::new(),
+            };
+            let mut i = start;
+            loop {
+                used[i] = true;
+                let e = edges[i];
+                contour.vertices.push(crate::geom::Vertex {
+                    p: e.a,
+                    bulge: e.bulge,
+                });
+                let next = by_start
+                    .get(&point_key(e.b))
+                    .and_then(|v| v.iter().copied().find(|&j| !used[j]));
+                match next {
+                    Some(j) => i = j,
+                    None => break,
+                }
+            }
+            merge_collinear(&mut contour);
+            loops.push(contour);
+        }
+        loops
+    }
+
+    /// Index of the face with the given part and face name.
+    pub fn face_index(&self, part: &str, name: &str) -> Option<usize> {
+        self.faces
+            .iter()
+            .position(|f| f.part == part && f.name == name)
+    }
+
+    /// A named site.
+    pub fn site(&self, name: &str) -> Option<&Site> {
+        self.sites.iter().find(|s| s.name == name)
+    }
+}
+
+/// Removes vertices between two collinear straight segments (left by
+/// T-junction splits), so a straight cut is one segment in the output.
+fn merge_collinear(c: &mut Contour) {
+    let mut changed = true;
+    while changed && c.vertices.len() > 3 {
+        changed = false;
+        let n = c.vertices.len();
+        for i in 0..n {
+            let prev = c.vertices[(i + n - 1) % n];
+            let cur = c.vertices[i];
+            let next = c.vertices[(i + 1) % n];
+            if prev.bulge != 0.0 || cur.bulge != 0.0 {
+                continue;
+            }
+            let d1 = cur.p - prev.p;
+            let d2 = next.p - cur.p;
+            if d1.cross(d2).abs() < 1e-9 * d1.hypot().max(1.0) * d2.hypot().max(1.0)
+                && d1.dot(d2) > 0.0
+            {
+                c.vertices.remove(i);
+                changed = true;
+                break;
+            }
+        }
+    }
+}
