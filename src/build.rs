@@ -10,14 +10,14 @@
 //! ```
 
 use crate::components::{
-    self, actuator_anchors::ActuatorAnchors, beam_frame::BeamFrame,
-    biased_contact::BiasedContact, Component, Context,
+    self, actuator_anchors::ActuatorAnchors, beam_frame::BeamFrame, biased_contact::BiasedContact,
+    Component, Context,
 };
 use crate::compose::{Assembly, Part};
 use crate::error::BuildError;
 use crate::folded::Folded;
 use crate::geom::Contour;
-use crate::model::{self, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
+use crate::model::{self, amps, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
 use crate::sheet::{Label, Layer, Sheet};
 use crate::template::Design;
 use glam::DVec3;
@@ -124,9 +124,14 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
     let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
     let mut anchors: Vec<(String, ActuatorAnchors)> = Vec::new();
+    // The frame first: the other parts' ranges depend on it.
+    kinds.sort_by_key(|(n, _)| *n != frame_name);
     for (name, kind) in &kinds {
         let (json, checked) = match kind {
-            Kind::Frame(p) => (to_json(BeamFrame::KIND, p), p.validate(&ctx).map(|_| p.build(&ctx))),
+            Kind::Frame(p) => (
+                to_json(BeamFrame::KIND, p),
+                p.validate(&ctx).map(|_| p.build(&ctx)),
+            ),
             Kind::Contact(p) => (
                 to_json(BiasedContact::KIND, p),
                 p.validate(&ctx).map(|_| p.build(&ctx)),
@@ -149,14 +154,16 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     for (i, j) in design.joins.iter().enumerate() {
         let (pp, pport) = j.parent.split_once('.').unwrap_or((&j.parent, ""));
         let (cp, cport) = j.child.split_once('.').unwrap_or((&j.child, ""));
-        let child = built_parts.remove(cp).ok_or_else(|| BuildError::Parameter {
-            key: format!("joins[{i}].child"),
-            message: if asm.part_names().contains(&cp) {
-                format!("part `{cp}` is already placed; each part joins once")
-            } else {
-                format!("no part named `{cp}` in [parts]")
-            },
-        })?;
+        let child = built_parts
+            .remove(cp)
+            .ok_or_else(|| BuildError::Parameter {
+                key: format!("joins[{i}].child"),
+                message: if asm.part_names().contains(&cp) {
+                    format!("part `{cp}` is already placed; each part joins once")
+                } else {
+                    format!("no part named `{cp}` in [parts]")
+                },
+            })?;
         asm.attach(pp, pport, cp, child, cport, j.fold_deg, j.offset_mm)?;
     }
     for (name, part) in &built_parts {
@@ -185,7 +192,14 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let mut sheet = asm.build(&design.design.name)?;
     let folded = Folded::fold(&sheet);
 
+    let clamp = clamp_geometry(&sheet, &folded, &frame_name, &frame)?;
+    let centre_site = format!("{frame_name}.centre");
     let site3 = |name: &str| -> Result<DVec3, BuildError> {
+        // The folded net holds the beam straight and unbuckled; once clamped
+        // its centre sits midway between the clamps, on the clamp line.
+        if name == centre_site {
+            return Ok(clamp.root + clamp.dir * (clamp.span_mm / 2.0));
+        }
         let s = sheet
             .site(name)
             .ok_or_else(|| BuildError::UnknownSite(name.to_string()))?;
@@ -206,7 +220,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             message: "a design needs an actuator-anchors part with at least one span".into(),
         });
     }
-    let clamp_span = clamp_span_mm(&sheet, &folded, &frame_name, &frame)?;
+    let clamp_span = clamp.span_mm;
     let geometry = BeamGeometry {
         span_mm: clamp_span,
         flat_length_mm: frame.flat_length_mm,
@@ -248,14 +262,23 @@ fn to_json<T: Serialize>(kind: &str, p: &T) -> serde_json::Value {
     v
 }
 
-/// Distance from the beam's root clamp along the beam to wall 2's plane in
-/// the folded state, mm: the clamp span the walls give the beam.
-fn clamp_span_mm(
+/// The beam's clamps in the folded state.
+struct Clamp {
+    /// Root clamp point at mid-width of the strip, mm.
+    root: DVec3,
+    /// Unit vector along the beam from the root clamp.
+    dir: DVec3,
+    /// Distance from the root clamp along the beam to wall 2's plane: the
+    /// clamp span the walls give the beam, mm.
+    span_mm: f64,
+}
+
+fn clamp_geometry(
     sheet: &Sheet,
     folded: &Folded,
     frame: &str,
     params: &BeamFrame,
-) -> Result<f64, BuildError> {
+) -> Result<Clamp, BuildError> {
     let face = |n: &str| {
         sheet
             .face_index(frame, n)
@@ -265,11 +288,16 @@ fn clamp_span_mm(
     let fold = sheet
         .folds
         .iter()
-        .find(|f| f.faces.contains(&beam) && f.faces.contains(&face("root_tab").unwrap_or(usize::MAX)))
+        .find(|f| {
+            f.faces.contains(&beam) && f.faces.contains(&face("root_tab").unwrap_or(usize::MAX))
+        })
         .ok_or_else(|| BuildError::UnknownSite(format!("{frame}.beam root fold")))?;
     let root = folded.point(beam, fold.a.midpoint(fold.b));
     // Beam axis: from the root fold toward the far end in the flat, folded.
-    let tip = folded.point(beam, fold.a.midpoint(fold.b) + kurbo::Vec2::new(params.flat_length_mm, 0.0));
+    let tip = folded.point(
+        beam,
+        fold.a.midpoint(fold.b) + kurbo::Vec2::new(params.flat_length_mm, 0.0),
+    );
     let dir = (tip - root).normalize();
     let n2 = folded.normal(wall2);
     let p2 = folded.point(wall2, sheet.faces[wall2].outline.vertices[0].p);
@@ -280,7 +308,11 @@ fn clamp_span_mm(
             message: "the beam runs parallel to wall 2 once folded; it cannot be clamped".into(),
         });
     }
-    Ok((n2.dot(p2 - root) / denom).abs())
+    Ok(Clamp {
+        root,
+        dir,
+        span_mm: (n2.dot(p2 - root) / denom).abs(),
+    })
 }
 
 /// Writes the prediction onto the ANNOTATE layer, below the sheet.
@@ -296,13 +328,18 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction) {
     )];
     match p.t_osc_s {
         Some(t) => lines.push(format!(
-            "predicted period {:.3} s at {:.3} A ({} model, {}); oscillates above {:.4} A",
-            t, p.current_a, p.model, design.environment.preset, p.i_min_a
+            "predicted period {:.3} s at {:.3} A ({} model, {}); oscillates above {} A",
+            t,
+            p.current_a,
+            p.model,
+            design.environment.preset,
+            amps(p.i_min_a)
         )),
         None => {
             lines.push(format!(
-                "WILL NOT OSCILLATE at {:.3} A (threshold {:.4} A):",
-                p.current_a, p.i_min_a
+                "WILL NOT OSCILLATE at {:.3} A (threshold {} A):",
+                p.current_a,
+                amps(p.i_min_a)
             ));
             lines.extend(p.reasons.iter().cloned());
         }

@@ -109,11 +109,7 @@ impl Part {
             c
         };
         Part {
-            faces: self
-                .faces
-                .iter()
-                .map(|(n, c)| (n.clone(), tc(c)))
-                .collect(),
+            faces: self.faces.iter().map(|(n, c)| (n.clone(), tc(c))).collect(),
             folds: self
                 .folds
                 .iter()
@@ -128,11 +124,7 @@ impl Part {
                 .iter()
                 .map(|(n, f, c)| (n.clone(), *f, tc(c)))
                 .collect(),
-            marks: self
-                .marks
-                .iter()
-                .map(|(n, c)| (n.clone(), tc(c)))
-                .collect(),
+            marks: self.marks.iter().map(|(n, c)| (n.clone(), tc(c))).collect(),
             labels: self
                 .labels
                 .iter()

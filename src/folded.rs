@@ -85,7 +85,9 @@ impl Folded {
 
     /// Unit normal of face `face`'s top side in the folded state.
     pub fn normal(&self, face: usize) -> DVec3 {
-        self.transforms[face].transform_vector3(DVec3::Z).normalize()
+        self.transforms[face]
+            .transform_vector3(DVec3::Z)
+            .normalize()
     }
 }
 

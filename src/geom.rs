@@ -160,10 +160,22 @@ impl Contour {
         let n = Vec2::new(-d.y, d.x) * (width_mm / 2.0);
         Contour {
             vertices: vec![
-                Vertex { p: a - n, bulge: 0.0 },
-                Vertex { p: b - n, bulge: 1.0 },
-                Vertex { p: b + n, bulge: 0.0 },
-                Vertex { p: a + n, bulge: 1.0 },
+                Vertex {
+                    p: a - n,
+                    bulge: 0.0,
+                },
+                Vertex {
+                    p: b - n,
+                    bulge: 1.0,
+                },
+                Vertex {
+                    p: b + n,
+                    bulge: 0.0,
+                },
+                Vertex {
+                    p: a + n,
+                    bulge: 1.0,
+                },
             ],
         }
     }

@@ -4,6 +4,7 @@ use clap::{Args, Parser, Subcommand};
 use cutfold::build::{build, Built};
 use cutfold::error::{BuildError, Error};
 use cutfold::export;
+use cutfold::model::amps;
 use cutfold::template::{self, Source};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -104,13 +105,17 @@ fn summary(built: &Built) -> String {
     let name = &built.design.design.name;
     match p.t_osc_s {
         Some(t) => format!(
-            "{name}: T_osc = {t:.3} s at {:.3} A ({} model, {}); oscillates above I_min = {:.4} A",
-            p.current_a, p.model, built.inputs.environment, p.i_min_a
+            "{name}: T_osc = {t:.3} s at {:.3} A ({} model, {}); oscillates above I_min = {} A",
+            p.current_a,
+            p.model,
+            built.inputs.environment,
+            amps(p.i_min_a)
         ),
         None => {
             let mut s = format!(
-                "{name}: will NOT oscillate at {:.3} A (I_min = {:.4} A)",
-                p.current_a, p.i_min_a
+                "{name}: will NOT oscillate at {:.3} A (I_min = {} A)",
+                p.current_a,
+                amps(p.i_min_a)
             );
             for r in &p.reasons {
                 s.push_str(&format!("\n  - {r}"));
@@ -192,7 +197,11 @@ fn constants_text(built: &Built) -> String {
         "  T_cool (to {:.0} % of threshold): {:.3} s{}\n",
         i.cooling_fraction * 100.0,
         p.t_cool_s,
-        if p.cooling_ok { "" } else { " (longer than a half-period)" }
+        if p.cooling_ok {
+            ""
+        } else {
+            " (longer than a half-period)"
+        }
     ));
     if let Some(st) = &p.stall {
         s.push_str(&format!(
@@ -284,4 +293,3 @@ fn main() -> ExitCode {
         }
     }
 }
-

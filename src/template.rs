@@ -254,11 +254,10 @@ pub fn load(source: &Source, sets: &[String]) -> Result<Design, InputError> {
             })
         }
     };
-    let mut table: toml::Table =
-        toml::from_str(&source.text).map_err(|e| InputError::Syntax {
-            at: locate(source, e.span().map(|s| s.start)),
-            message: e.message().trim().to_string(),
-        })?;
+    let mut table: toml::Table = toml::from_str(&source.text).map_err(|e| InputError::Syntax {
+        at: locate(source, e.span().map(|s| s.start)),
+        message: e.message().trim().to_string(),
+    })?;
     let mut set_keys = Vec::new();
     for arg in sets {
         let (key, value) = parse_set(arg)?;
@@ -289,9 +288,9 @@ pub fn value_error(
     key: &str,
     message: String,
 ) -> InputError {
-    let from_set = set_keys
-        .iter()
-        .any(|s| s == key || key.starts_with(&format!("{s}.")) || s.starts_with(&format!("{key}.")));
+    let from_set = set_keys.iter().any(|s| {
+        s == key || key.starts_with(&format!("{s}.")) || s.starts_with(&format!("{key}."))
+    });
     let at = if from_set {
         set_location()
     } else {
@@ -457,11 +456,31 @@ fn insert_path(table: &mut toml::Table, key: &str, value: toml::Value) -> Result
 
 /// A value and the range it must lie in, as an error message.
 pub fn range_message(value: f64, lo: f64, hi: f64, unit: &str) -> String {
-    format!("expected a number from {lo} to {hi} {unit}, found {value}")
+    let n = |v: f64| {
+        let s = format!("{v:.3}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    };
+    let unit = if unit.is_empty() {
+        String::new()
+    } else {
+        format!(" {unit}")
+    };
+    format!(
+        "expected a number from {} to {}{unit}, found {value}",
+        n(lo),
+        n(hi)
+    )
 }
 
 /// Checks `lo <= v <= hi` (and finite) for a key.
-pub fn check_range(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), (String, String)> {
+pub fn check_range(
+    key: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    unit: &str,
+) -> Result<(), (String, String)> {
     if v.is_finite() && v >= lo && v <= hi {
         Ok(())
     } else {
@@ -485,7 +504,13 @@ fn check_design(d: &Design) -> Result<(), (String, String)> {
             ),
         ));
     }
-    check_range("material.thickness_mm", d.material.thickness_mm, 0.01, 2.0, "mm")?;
+    check_range(
+        "material.thickness_mm",
+        d.material.thickness_mm,
+        0.01,
+        2.0,
+        "mm",
+    )?;
     check_range(
         "material.youngs_modulus_mpa",
         d.material.youngs_modulus_mpa,
@@ -494,7 +519,13 @@ fn check_design(d: &Design) -> Result<(), (String, String)> {
         "MPa",
     )?;
     check_range("supply.current_a", d.supply.current_a, 0.0, 20.0, "A")?;
-    check_range("actuator.length_mm", d.actuator.length_mm, 10.0, 500.0, "mm")?;
+    check_range(
+        "actuator.length_mm",
+        d.actuator.length_mm,
+        10.0,
+        500.0,
+        "mm",
+    )?;
     if let Some(l) = d.actuator.second_length_mm {
         check_range("actuator.second_length_mm", l, 10.0, 500.0, "mm")?;
     }
@@ -505,7 +536,13 @@ fn check_design(d: &Design) -> Result<(), (String, String)> {
         1000.0,
         "mm",
     )?;
-    check_range("actuator.resistance_ohm", d.actuator.resistance_ohm, 1e-3, 1e4, "Ω")?;
+    check_range(
+        "actuator.resistance_ohm",
+        d.actuator.resistance_ohm,
+        1e-3,
+        1e4,
+        "Ω",
+    )?;
     check_range(
         "actuator.stiffness_n_per_mm",
         d.actuator.stiffness_n_per_mm,
@@ -526,7 +563,8 @@ fn check_design(d: &Design) -> Result<(), (String, String)> {
             if d.environment.c_th_ws_per_c.is_none() || d.environment.lambda_w_per_c.is_none() {
                 return Err((
                     "environment.preset".into(),
-                    "`custom` needs environment.c_th_ws_per_c and environment.lambda_w_per_c".into(),
+                    "`custom` needs environment.c_th_ws_per_c and environment.lambda_w_per_c"
+                        .into(),
                 ));
             }
         }
@@ -579,8 +617,20 @@ fn check_design(d: &Design) -> Result<(), (String, String)> {
             ))
         }
     }
-    check_range("model.cooling_fraction", d.model.cooling_fraction, 1e-6, 0.999, "")?;
-    check_range("model.snap_duration_s", d.model.snap_duration_s, 0.0, 10.0, "s")?;
+    check_range(
+        "model.cooling_fraction",
+        d.model.cooling_fraction,
+        1e-6,
+        0.999,
+        "",
+    )?;
+    check_range(
+        "model.snap_duration_s",
+        d.model.snap_duration_s,
+        0.0,
+        10.0,
+        "s",
+    )?;
     for (name, part) in &d.parts {
         if !part.contains_key("kind") {
             return Err((
@@ -598,9 +648,31 @@ fn check_design(d: &Design) -> Result<(), (String, String)> {
                 ));
             }
         }
-        check_range(&format!("joins[{i}].fold_deg"), j.fold_deg, -180.0, 180.0, "degrees")?;
+        check_range(
+            &format!("joins[{i}].fold_deg"),
+            j.fold_deg,
+            -180.0,
+            180.0,
+            "degrees",
+        )?;
     }
     Ok(())
+}
+
+/// Where the key `key` is: `--set` if an override set it, else its line and
+/// column in the template (the deepest part of the path that exists).
+pub fn locate_key(source: &Source, sets: &[String], key: &str) -> Location {
+    let set_keys: Vec<String> = sets
+        .iter()
+        .filter_map(|s| s.split_once('=').map(|(k, _)| k.trim().to_string()))
+        .collect();
+    match toml::de::DeTable::parse(&source.text) {
+        Ok(spans) => match value_error(source, &spans, &set_keys, key, String::new()) {
+            InputError::Value { at, .. } => at,
+            _ => locate(source, None),
+        },
+        Err(_) => locate(source, None),
+    }
 }
 
 #[cfg(test)]
@@ -639,21 +711,5 @@ mod tests {
         assert!(matches!(segs[0], PathSeg::Key("joins")));
         assert!(matches!(segs[1], PathSeg::Index(2)));
         assert!(matches!(segs[2], PathSeg::Key("fold_deg")));
-    }
-}
-
-/// Where the key `key` is: `--set` if an override set it, else its line and
-/// column in the template (the deepest part of the path that exists).
-pub fn locate_key(source: &Source, sets: &[String], key: &str) -> Location {
-    let set_keys: Vec<String> = sets
-        .iter()
-        .filter_map(|s| s.split_once('=').map(|(k, _)| k.trim().to_string()))
-        .collect();
-    match toml::de::DeTable::parse(&source.text) {
-        Ok(spans) => match value_error(source, &spans, &set_keys, key, String::new()) {
-            InputError::Value { at, .. } => at,
-            _ => locate(source, None),
-        },
-        Err(_) => locate(source, None),
     }
 }

@@ -119,7 +119,10 @@ impl Component for BeamFrame {
         check("wall_width_mm", self.wall_width_mm, 4.0, 100.0, "mm")?;
         check("wall_fold_deg", self.wall_fold_deg, 45.0, 135.0, "degrees")?;
         if !(1..=2).contains(&self.switches) {
-            return Err(("switches".into(), format!("expected 1 or 2, found {}", self.switches)));
+            return Err((
+                "switches".into(),
+                format!("expected 1 or 2, found {}", self.switches),
+            ));
         }
         let min_len = self.wall_width_mm / 2.0 + 6.0;
         for (i, l) in ctx.actuator_length_mm.iter().enumerate() {
@@ -151,28 +154,59 @@ impl Component for BeamFrame {
         p.port("right", base, Point::new(right, -s2), Point::new(right, s2));
         p.port("left", base, Point::new(left, s2), Point::new(left, -s2));
         // Bottom edge either side of wall 2, for stabilizers and paddles.
-        p.port("bottom", base, Point::new(left, -s2), Point::new(right, -s2));
+        p.port(
+            "bottom",
+            base,
+            Point::new(left, -s2),
+            Point::new(right, -s2),
+        );
         p.port("top", base, Point::new(right, s2), Point::new(left, s2));
 
         let wall1 = p.face("wall_1", Contour::rect(-ww, s2, ww, wh));
-        p.fold([base, wall1], Point::new(0.0, s2), Point::new(-ww, s2), self.wall_fold_deg);
+        p.fold(
+            [base, wall1],
+            Point::new(0.0, s2),
+            Point::new(-ww, s2),
+            self.wall_fold_deg,
+        );
         let xw2 = -c - ww / 2.0;
         let wall2 = p.face("wall_2", Contour::rect(xw2, -s2 - wh, ww, wh));
-        p.fold([base, wall2], Point::new(xw2, -s2), Point::new(xw2 + ww, -s2), self.wall_fold_deg);
+        p.fold(
+            [base, wall2],
+            Point::new(xw2, -s2),
+            Point::new(xw2 + ww, -s2),
+            self.wall_fold_deg,
+        );
 
         let root = p.face("root_tab", Contour::rect(0.0, y0, c, y1 - y0));
         // Folds flat onto wall 1's inner face: glue it there.
-        p.fold([wall1, root], Point::new(0.0, y1), Point::new(0.0, y0), 180.0);
+        p.fold(
+            [wall1, root],
+            Point::new(0.0, y1),
+            Point::new(0.0, y0),
+            180.0,
+        );
         let beam = p.face("beam", Contour::rect(c, y0, l0, y1 - y0));
         p.fold([root, beam], Point::new(c, y0), Point::new(c, y1), -90.0);
         let far = p.face("far_tab", Contour::rect(c + l0, y0, c, y1 - y0));
-        p.fold([beam, far], Point::new(c + l0, y0), Point::new(c + l0, y1), -90.0);
+        p.fold(
+            [beam, far],
+            Point::new(c + l0, y0),
+            Point::new(c + l0, y1),
+            -90.0,
+        );
 
-        p.sites.push(("centre".into(), beam, Point::new(c + l0 / 2.0, (y0 + y1) / 2.0)));
+        p.sites.push((
+            "centre".into(),
+            beam,
+            Point::new(c + l0 / 2.0, (y0 + y1) / 2.0),
+        ));
         // Glue zones where the tabs land once folded.
-        p.marks.push(("glue".into(), Contour::rect(-c, y0, c, y1 - y0)));
+        p.marks
+            .push(("glue".into(), Contour::rect(-c, y0, c, y1 - y0)));
         let yg = -s2 - self.beam_gap_mm - self.beam_width_mm;
-        p.marks.push(("glue".into(), Contour::rect(-c, yg, c, self.beam_width_mm)));
+        p.marks
+            .push(("glue".into(), Contour::rect(-c, yg, c, self.beam_width_mm)));
         let _ = ctx;
         p
     }

@@ -65,14 +65,22 @@ impl Component for BiasedContact {
 
     fn validate(&self, ctx: &Context) -> Result<(), (String, String)> {
         let z = ctx.actuator_height_mm;
+        let h = self.pad_mm / 2.0;
+        check("pad_mm", self.pad_mm, 2.0, 50.0, "mm")?;
         check(
-            "post_height_mm",
-            self.post_height_mm,
-            z + self.pad_mm / 2.0 + 1.0,
-            100.0,
-            "mm (above the actuator height + half a pad + 1)",
+            "pass_hole_mm",
+            self.pass_hole_mm,
+            0.5,
+            self.pad_mm - 1.0,
+            "mm (below pad_mm - 1)",
         )?;
-        check("post_width_mm", self.post_width_mm, self.pad_mm + 2.0, 100.0, "mm")?;
+        check(
+            "post_width_mm",
+            self.post_width_mm,
+            self.pad_mm + 2.0,
+            100.0,
+            "mm (pad_mm + 2 at least)",
+        )?;
         check(
             "flap_width_mm",
             self.flap_width_mm,
@@ -80,13 +88,28 @@ impl Component for BiasedContact {
             self.post_width_mm,
             "mm (from pad_mm to post_width_mm)",
         )?;
-        let reach = self.post_height_mm - z;
         check(
             "flap_length_mm",
             self.flap_length_mm,
-            reach + self.pad_mm / 2.0,
+            self.pad_mm + 1.0,
+            100.0,
+            "mm (pad_mm + 1 at least)",
+        )?;
+        // The flap, folded down over the post, must reach the actuator
+        // height with room for its pad; the post must clear the pad.
+        check(
+            "post_height_mm",
             self.post_height_mm,
-            "mm (reaches past the tie point, no longer than the post)",
+            z + h + 1.0,
+            z + self.flap_length_mm - h,
+            "mm (clears the pad above the actuator height; the flap must reach back down to it)",
+        )?;
+        check(
+            "flap_length_mm",
+            self.flap_length_mm,
+            self.post_height_mm - z + h,
+            self.post_height_mm,
+            "mm (no longer than the post, so it does not touch the base)",
         )?;
         check(
             "corner_radius_mm",
@@ -96,10 +119,11 @@ impl Component for BiasedContact {
             "mm",
         )?;
         check("bias_deg", self.bias_deg, 5.0, 90.0, "degrees")?;
-        check("pass_hole_mm", self.pass_hole_mm, 0.5, self.pad_mm - 1.0, "mm")?;
-        check("pad_mm", self.pad_mm, 2.0, 50.0, "mm")?;
         if !(1..=2).contains(&self.switch) {
-            return Err(("switch".into(), format!("expected 1 or 2, found {}", self.switch)));
+            return Err((
+                "switch".into(),
+                format!("expected 1 or 2, found {}", self.switch),
+            ));
         }
         Ok(())
     }
@@ -110,21 +134,40 @@ impl Component for BiasedContact {
         let (fw, fl) = (self.flap_width_mm, self.flap_length_mm);
         let z = ctx.actuator_height_mm;
         let post = p.face("post", Contour::rect(-pw / 2.0, 0.0, pw, ph));
-        p.port("hinge", post, Point::new(-pw / 2.0, 0.0), Point::new(pw / 2.0, 0.0));
+        p.port(
+            "hinge",
+            post,
+            Point::new(-pw / 2.0, 0.0),
+            Point::new(pw / 2.0, 0.0),
+        );
         let flap = p.face("flap", rounded_flap(fw, ph, fl, self.corner_radius_mm));
-        p.fold([post, flap], Point::new(fw / 2.0, ph), Point::new(-fw / 2.0, ph), -180.0);
+        p.fold(
+            [post, flap],
+            Point::new(fw / 2.0, ph),
+            Point::new(-fw / 2.0, ph),
+            -180.0,
+        );
 
         let pass = Point::new(0.0, z);
-        p.holes.push(("pass".into(), post, Contour::circle(pass, self.pass_hole_mm / 2.0)));
+        p.holes.push((
+            "pass".into(),
+            post,
+            Contour::circle(pass, self.pass_hole_mm / 2.0),
+        ));
         // Mirror of the pass hole about the hinge: where the flap meets it.
         let tie = Point::new(0.0, 2.0 * ph - z);
         p.sites.push(("tie".into(), flap, tie));
         let h = self.pad_mm / 2.0;
-        p.marks.push(("pad".into(), Contour::rect(-h, z - h, 2.0 * h, 2.0 * h)));
-        p.marks.push(("pad".into(), Contour::rect(-h, tie.y - h, 2.0 * h, 2.0 * h)));
+        p.marks
+            .push(("pad".into(), Contour::rect(-h, z - h, 2.0 * h, 2.0 * h)));
+        p.marks
+            .push(("pad".into(), Contour::rect(-h, tie.y - h, 2.0 * h, 2.0 * h)));
         let t = (pw - self.pad_mm) / 2.0 - 1.0;
         if t >= 1.5 {
-            p.marks.push(("terminal".into(), Contour::rect(pw / 2.0 - 0.5 - t, 1.0, t, t)));
+            p.marks.push((
+                "terminal".into(),
+                Contour::rect(pw / 2.0 - 0.5 - t, 1.0, t, t),
+            ));
         }
         // Switch number in the free corner above the pad (centre of its box).
         let corner = (pw - self.pad_mm) / 4.0;

@@ -93,7 +93,10 @@ pub fn drawing(built: &Built, version: Version) -> Drawing {
         match layer {
             Layer::CutInner => {
                 for h in &sheet.holes {
-                    d.add_entity(entity(layer, EntityType::LwPolyline(polyline(&page, &h.contour))));
+                    d.add_entity(entity(
+                        layer,
+                        EntityType::LwPolyline(polyline(&page, &h.contour)),
+                    ));
                 }
                 for c in loops.iter().filter(|c| !c.is_ccw()) {
                     d.add_entity(entity(layer, EntityType::LwPolyline(polyline(&page, c))));
@@ -125,7 +128,10 @@ pub fn drawing(built: &Built, version: Version) -> Drawing {
             Layer::Engrave | Layer::Annotate => {
                 if layer == Layer::Engrave {
                     for m in &sheet.marks {
-                        d.add_entity(entity(layer, EntityType::LwPolyline(polyline(&page, &m.contour))));
+                        d.add_entity(entity(
+                            layer,
+                            EntityType::LwPolyline(polyline(&page, &m.contour)),
+                        ));
                     }
                 }
                 for l in sheet.labels.iter().filter(|l| l.layer == layer) {
@@ -152,5 +158,79 @@ pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
         path: format!("{}.dxf", built.design.design.name),
         source: std::io::Error::other(e.to_string()),
     })?;
-    Ok(out)
+    let text = String::from_utf8_lossy(&out).to_string();
+    Ok(fix_tables(&text).into_bytes())
+}
+
+/// Repairs what the dxf crate (0.6) writes that strict readers fix up on
+/// audit or that breaks byte-identical output: table heads without a handle
+/// (group 5); layers whose lineweight is 0.00 mm instead of "default" (-3),
+/// which the crate's API cannot express; and local creation/update dates,
+/// which it converts through the machine's time-zone history. Works on (group code, value) line pairs, so it never
+/// touches a value that merely looks like a code.
+pub fn fix_tables(text: &str) -> String {
+    let nl = if text.contains("\r\n") { "\r\n" } else { "\n" };
+    let lines: Vec<&str> = text.split(nl).collect();
+    let pairs: Vec<(String, String)> = lines
+        .chunks(2)
+        .filter(|c| c.len() == 2)
+        .map(|c| (c[0].to_string(), c[1].to_string()))
+        .collect();
+    let seed_at = pairs
+        .iter()
+        .position(|(c, v)| c.trim() == "9" && v == "$HANDSEED")
+        .map(|i| i + 1);
+    let mut next = seed_at
+        .and_then(|i| u64::from_str_radix(pairs[i].1.trim(), 16).ok())
+        .unwrap_or(1);
+    let mut out: Vec<(String, String)> = Vec::with_capacity(pairs.len() + 16);
+    let mut in_layer = false;
+    let mut i = 0;
+    while i < pairs.len() {
+        let (c, v) = pairs[i].clone();
+        let code = c.trim().to_string();
+        if code == "0" {
+            in_layer = v == "LAYER";
+        }
+        let prev = out
+            .last()
+            .map(|p: &(String, String)| p.1.as_str())
+            .unwrap_or("");
+        if code == "40" && (prev == "$TDCREATE" || prev == "$TDUPDATE") {
+            // 2000-01-01 00:00 as a Julian date, like the UTC variants.
+            out.push((c, "2451545.0".into()));
+            i += 1;
+            continue;
+        }
+        if in_layer && code == "370" && v.trim() == "0" {
+            out.push((c, format!("{:>6}", -3)));
+            i += 1;
+            continue;
+        }
+        out.push((c, v.clone()));
+        if code == "0" && v == "TABLE" && i + 1 < pairs.len() && pairs[i + 1].0.trim() == "2" {
+            out.push(pairs[i + 1].clone());
+            let has_handle = pairs.get(i + 2).is_some_and(|p| p.0.trim() == "5");
+            if !has_handle {
+                out.push(("  5".into(), format!("{next:X}")));
+                next += 1;
+            }
+            i += 2;
+            continue;
+        }
+        i += 1;
+    }
+    // Table heads come after the header, so the `$HANDSEED` value kept its
+    // index.
+    if let Some(at) = seed_at {
+        out[at].1 = format!("{next:X}");
+    }
+    let mut s = String::with_capacity(text.len() + 256);
+    for (c, v) in out {
+        s.push_str(&c);
+        s.push_str(nl);
+        s.push_str(&v);
+        s.push_str(nl);
+    }
+    s
 }

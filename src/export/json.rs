@@ -14,10 +14,16 @@ pub fn report(built: &Built) -> Value {
     let s = &built.sheet;
     let loops = s.boundary_loops();
     let cut_mm: f64 = loops.iter().map(|c| c.perimeter_mm()).sum::<f64>()
-        + s.holes.iter().map(|h| h.contour.perimeter_mm()).sum::<f64>();
+        + s.holes
+            .iter()
+            .map(|h| h.contour.perimeter_mm())
+            .sum::<f64>();
     let mut parameters = serde_json::to_value(&built.design).unwrap_or(Value::Null);
     if let Value::Object(m) = &mut parameters {
-        m.insert("parts".into(), serde_json::to_value(&built.parts).unwrap_or(Value::Null));
+        m.insert(
+            "parts".into(),
+            serde_json::to_value(&built.parts).unwrap_or(Value::Null),
+        );
     }
     let v = json!({
         "design": built.design.design.name,

@@ -29,7 +29,11 @@ pub struct Page {
 impl Page {
     /// The page that holds every face, hole, mark and label of `built`.
     pub fn of(built: &Built) -> Page {
-        let s = &built.sheet;
+        Page::of_sheet(&built.sheet)
+    }
+
+    /// The page that holds every face, hole, mark and label of `s`.
+    pub fn of_sheet(s: &crate::sheet::Sheet) -> Page {
         let mut r = s.bounding_box();
         for l in &s.labels {
             r = r.union(label_box(l));
@@ -64,7 +68,12 @@ impl Page {
 /// Rough extent of a label (0.6 em per character), mm.
 pub fn label_box(l: &crate::sheet::Label) -> Rect {
     let w = l.text.chars().count() as f64 * l.height_mm * 0.6;
-    Rect::new(l.at.x, l.at.y - 0.3 * l.height_mm, l.at.x + w, l.at.y + l.height_mm)
+    Rect::new(
+        l.at.x,
+        l.at.y - 0.3 * l.height_mm,
+        l.at.x + w,
+        l.at.y + l.height_mm,
+    )
 }
 
 /// Formats a length for text formats: at most 4 decimals, no trailing
@@ -117,9 +126,15 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
         path: path.display().to_string(),
         source,
     };
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
     std::fs::create_dir_all(dir).map_err(err)?;
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_default();
     let tmp: PathBuf = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
     if result.is_err() {
@@ -132,8 +147,14 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 pub fn render_all(built: &Built, opts: &Options) -> Result<Vec<(String, Vec<u8>)>, Error> {
     let stem = &built.design.design.name;
     Ok(vec![
-        (format!("{stem}.svg"), svg::to_string(built, opts).into_bytes()),
-        (format!("{stem}.dxf"), dxf::to_bytes(built, dxf::Version::R2000)?),
+        (
+            format!("{stem}.svg"),
+            svg::to_string(built, opts).into_bytes(),
+        ),
+        (
+            format!("{stem}.dxf"),
+            dxf::to_bytes(built, dxf::Version::R2000)?,
+        ),
         (format!("{stem}.json"), json::to_string(built).into_bytes()),
         (format!("{stem}.png"), png::to_bytes(built, opts)?),
     ])

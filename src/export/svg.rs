@@ -8,7 +8,7 @@
 use super::{num, Options, Page, DOCUMENT_ORDER};
 use crate::build::Built;
 use crate::geom::Contour;
-use crate::sheet::{EdgeKind, Layer};
+use crate::sheet::{EdgeKind, Layer, Sheet};
 use kurbo::Point;
 use svg::node::element::{Element, Group, Path, Text, Title};
 use svg::node::Text as TextNode;
@@ -40,7 +40,11 @@ fn contour_d(c: &Contour, f: &Flip) -> String {
                 let large = u8::from(s.bulge.abs() > 1.0);
                 // Counter-clockwise in y-up is clockwise once flipped.
                 let sweep = u8::from(s.bulge < 0.0);
-                d.push_str(&format!(" A{} {} 0 {large} {sweep} {x} {y}", num(r), num(r)));
+                d.push_str(&format!(
+                    " A{} {} 0 {large} {sweep} {x} {y}",
+                    num(r),
+                    num(r)
+                ));
             }
         }
     }
@@ -91,27 +95,37 @@ fn text(l: &crate::sheet::Label, f: &Flip, opts: &Options) -> Text {
 
 /// The sheet of `built` as an SVG document.
 pub fn to_string(built: &Built, opts: &Options) -> String {
-    let mut page = Page::of(built);
+    let title = format!(
+        "{} - cutfold {}",
+        built.design.design.name,
+        env!("CARGO_PKG_VERSION")
+    );
+    sheet_to_string(
+        &built.sheet,
+        &title,
+        &super::json::metadata_string(built),
+        opts,
+    )
+}
+
+/// Any sheet as an SVG document, with a title and metadata text.
+pub fn sheet_to_string(sheet: &Sheet, title: &str, metadata: &str, opts: &Options) -> String {
+    let mut page = Page::of_sheet(sheet);
     if opts.preview {
         page.rect.y0 -= LEGEND_MM;
     }
     let f = Flip(page);
     let (w, h) = (num(page.width_mm()), num(page.height_mm()));
-    let sheet = &built.sheet;
     let mut meta = Element::new("metadata");
     meta.assign("id", "cutfold");
-    meta.append(TextNode::new(super::json::metadata_string(built)));
+    meta.append(TextNode::new(metadata));
     let mut doc = Document::new()
         .set("xmlns:inkscape", INKSCAPE_NS)
         .set("version", "1.1")
         .set("width", format!("{w}mm"))
         .set("height", format!("{h}mm"))
         .set("viewBox", format!("0 0 {w} {h}"))
-        .add(Title::new(format!(
-            "{} - cutfold {}",
-            built.design.design.name,
-            env!("CARGO_PKG_VERSION")
-        )))
+        .add(Title::new(title))
         .add(meta);
     let loops = sheet.boundary_loops();
     let edges = sheet.classify_edges();
@@ -186,7 +200,16 @@ fn legend(page: &Page, opts: &Options) -> Group {
     for layer in DOCUMENT_ORDER {
         g = g.add(
             Path::new()
-                .set("d", format!("M{} {} L{} {}", num(x), num(y - 1.0), num(x + 6.0), num(y - 1.0)))
+                .set(
+                    "d",
+                    format!(
+                        "M{} {} L{} {}",
+                        num(x),
+                        num(y - 1.0),
+                        num(x + 6.0),
+                        num(y - 1.0)
+                    ),
+                )
                 .set("stroke", colour(layer, opts))
                 .set("stroke-width", "0.8"),
         );

@@ -113,7 +113,9 @@ mod tests {
         let s = g.span_mm;
         let n = 2000;
         let f = |y: f64| {
-            let d = h / 2.0 * (2.0 * std::f64::consts::PI / s) * (2.0 * std::f64::consts::PI * y / s).sin();
+            let d = h / 2.0
+                * (2.0 * std::f64::consts::PI / s)
+                * (2.0 * std::f64::consts::PI * y / s).sin();
             (1.0 + d * d).sqrt()
         };
         let dy = s / n as f64;

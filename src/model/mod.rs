@@ -6,7 +6,6 @@
 
 pub mod beam;
 
-
 pub mod thermal;
 
 use crate::template::Design;
@@ -257,8 +256,9 @@ pub struct Prediction {
     pub half_periods_s: Option<[f64; 2]>,
     /// Fraction of the period switch 1 pulls.
     pub duty_cycle: Option<f64>,
-    /// Threshold current, A (the larger of the two switches').
-    pub i_min_a: f64,
+    /// Threshold current, A (the larger of the two switches'); `None` when
+    /// no current can work (the beam is not bistable).
+    pub i_min_a: Option<f64>,
     /// Whether the design oscillates (a single switch: whether it opens).
     pub oscillates: bool,
     /// Why it does not, in words with numbers.
@@ -276,8 +276,8 @@ pub struct Prediction {
     /// Stall margin.
     pub stall: Option<Stall>,
     /// Current window `[I_min, I_stall]`, A (upper end `None`: no stall
-    /// below 20 A).
-    pub window_a: (f64, Option<f64>),
+    /// below 20 A); `None` when there is no threshold.
+    pub window_a: Option<(f64, Option<f64>)>,
 }
 
 /// Upper end of current searches, A.
@@ -294,6 +294,8 @@ pub fn predict(inp: &Inputs) -> Prediction {
     } else {
         a1.i_min_a(h1.n_n)
     };
+    let i_min =
+        (i_min.is_finite() && i_min > 0.0 && inp.beam.precompression_mm() > 0.0).then_some(i_min);
     let mut reasons = Vec::new();
     let mut warnings = Vec::new();
     let g = &inp.beam;
@@ -304,7 +306,11 @@ pub fn predict(inp: &Inputs) -> Prediction {
             g.flat_length_mm, g.span_mm
         ));
     }
-    for (k, (a, h)) in [(a1, h1), (a2, h2)].iter().enumerate().take(inp.switches as usize) {
+    for (k, (a, h)) in [(a1, h1), (a2, h2)]
+        .iter()
+        .enumerate()
+        .take(inp.switches as usize)
+    {
         if h.n_n <= 0.0 {
             reasons.push(format!(
                 "switch {}: the snap needs no actuator force (N = {:.4} N); check the beam values",
@@ -333,7 +339,10 @@ pub fn predict(inp: &Inputs) -> Prediction {
             Some(0.0)
         };
         match (p1, p2) {
-            (Some(p1), Some(p2)) => (Some(p1 + p2 + if two { snaps } else { snaps / 2.0 }), Some([p1, p2])),
+            (Some(p1), Some(p2)) => (
+                Some(p1 + p2 + if two { snaps } else { snaps / 2.0 }),
+                Some([p1, p2]),
+            ),
             _ => (None, None),
         }
     } else {
@@ -421,7 +430,7 @@ pub fn predict(inp: &Inputs) -> Prediction {
         t_osc_leftover_s: leftover,
         t_cool_s: t_cool,
         cooling_ok,
-        window_a: (i_min, stall.as_ref().and_then(|s| s.i_stall_a)),
+        window_a: i_min.map(|lo| (lo, stall.as_ref().and_then(|s| s.i_stall_a))),
         stall,
     }
 }
@@ -454,9 +463,7 @@ fn stall_check(inp: &Inputs, current_a: f64) -> Stall {
     let [a1, a2] = &inp.actuators;
     let [h1, h2] = &inp.halves;
     let i_min = a1.i_min_a(h1.n_n).max(a2.i_min_a(h2.n_n));
-    let i_stall = if !(i_min.is_finite() && i_min > 0.0) {
-        None
-    } else if margin(MAX_CURRENT_A) > 0.0 {
+    let i_stall = if !(i_min.is_finite() && i_min > 0.0) || margin(MAX_CURRENT_A) > 0.0 {
         None
     } else {
         // The held fraction rises with current, so the margin falls:
@@ -483,4 +490,9 @@ fn stall_check(inp: &Inputs, current_a: f64) -> Stall {
         margin_n_per_mm: fall - centring,
         i_stall_a: i_stall,
     }
+}
+
+/// A current for messages: four decimals, or `none` when there is none.
+pub fn amps(v: Option<f64>) -> String {
+    v.map_or("none".to_string(), |a| format!("{a:.4}"))
 }

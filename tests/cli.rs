@@ -1,0 +1,217 @@
+//! The command line: exit codes, messages with locations, no output on
+//! errors.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn cutfold(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cutfold"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("runs")
+}
+
+fn template() -> String {
+    concat!(env!("CARGO_MANIFEST_DIR"), "/templates/oscillator.toml").to_string()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).to_string()
+}
+
+/// Runs a failing build and checks exit 2, the message parts, and that no
+/// file was written.
+fn fails_with(args: &[&str], file: Option<&str>, expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    if let Some(text) = file {
+        std::fs::write(dir.path().join("t.toml"), text).unwrap();
+    }
+    let mut full = vec!["build"];
+    full.extend_from_slice(args);
+    full.extend_from_slice(&["-o", "out"]);
+    let o = cutfold(&full, dir.path());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    for e in expect {
+        assert!(err.contains(e), "{args:?}: {err:?} lacks {e:?}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(!dir.path().join("out").exists(), "{args:?} wrote output");
+}
+
+#[test]
+fn builds_the_reference_into_out() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cutfold(&[], dir.path());
+    assert!(o.status.success(), "{}", stderr(&o));
+    for ext in ["svg", "dxf", "json", "png"] {
+        let p = dir.path().join("out").join(format!("oscillator.{ext}"));
+        assert!(p.metadata().unwrap().len() > 100, "{}", p.display());
+    }
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.path().join("out/oscillator.json")).unwrap())
+            .unwrap();
+    assert_eq!(json["design"], "oscillator");
+    assert!(json["sheet"]["width_mm"].as_f64().unwrap() > 100.0);
+    assert!((json["period"]["t_osc_s"].as_f64().unwrap() - 4.255).abs() < 0.01);
+    assert!((json["period"]["i_min_a"].as_f64().unwrap() - 0.5389).abs() < 0.001);
+    assert_eq!(json["period"]["oscillates"], true);
+    assert!((json["period"]["current_a"].as_f64().unwrap() - 0.6).abs() < 1e-12);
+    assert!(json["parameters"]["parts"]["frame"]["span_mm"].is_number());
+    // No temporary files left behind.
+    for e in std::fs::read_dir(dir.path().join("out")).unwrap() {
+        let n = e.unwrap().file_name().to_string_lossy().to_string();
+        assert!(!n.starts_with('.'), "{n}");
+    }
+}
+
+#[test]
+fn build_with_set_and_period_json() {
+    let dir = tempfile::tempdir().unwrap();
+    let t = template();
+    let o = cutfold(
+        &["build", &t, "-o", "o", "--set", "supply.current_a=0.58"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = cutfold(
+        &["period", &t, "--set", "actuator.length_mm=100", "--json"],
+        dir.path(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!((v["period"]["t_osc_s"].as_f64().unwrap() - 3.066).abs() < 0.005);
+    let o = cutfold(&["period", &t], dir.path());
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("T_osc = 4.255 s"), "{text}");
+    assert!(text.contains("constants used"), "{text}");
+    assert!(text.contains("C_th = 0.02990"), "{text}");
+}
+
+#[test]
+fn under_threshold_period_exits_one_and_says_why() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cutfold(&["period", "--set", "supply.current_a=0.5"], dir.path());
+    assert_eq!(o.status.code(), Some(1));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("will NOT oscillate"), "{text}");
+    assert!(text.contains("0.5389"), "{text}");
+    // build still writes the sheet.
+    let o = cutfold(
+        &["build", "--set", "supply.current_a=0.5", "-o", "o"],
+        dir.path(),
+    );
+    assert!(o.status.success());
+    let svg = std::fs::read_to_string(dir.path().join("o/oscillator.svg")).unwrap();
+    assert!(svg.contains("WILL NOT OSCILLATE"));
+}
+
+#[test]
+fn toml_syntax_error_has_line_and_column() {
+    let text = "[design]\nname = \"x\"\n[supply]\ncurrent_a = = 3\n";
+    fails_with(&["t.toml"], Some(text), &["t.toml:4:", "TOML syntax error"]);
+}
+
+#[test]
+fn unknown_key_names_file_line_and_key() {
+    let text = std::fs::read_to_string(template())
+        .unwrap()
+        .replace("span_mm = 40.0", "spam_mm = 40.0");
+    let line = text.lines().position(|l| l.starts_with("spam_mm")).unwrap() + 1;
+    fails_with(
+        &["t.toml"],
+        Some(&text),
+        &[
+            &format!("t.toml:{line}:1"),
+            "parts.frame.spam_mm",
+            "unknown field",
+        ],
+    );
+}
+
+#[test]
+fn negative_length_names_the_key_and_range() {
+    let text = std::fs::read_to_string(template())
+        .unwrap()
+        .replace("length_mm = 69.0 ", "length_mm = -5.0 ");
+    fails_with(
+        &["t.toml"],
+        Some(&text),
+        &["t.toml:", "actuator.length_mm", "from 10 to 500 mm", "-5"],
+    );
+    fails_with(
+        &["--set", "parts.frame.beam_width_mm=-1"],
+        None,
+        &["--set", "parts.frame.beam_width_mm", "from 2 to 50 mm"],
+    );
+}
+
+#[test]
+fn non_number_in_set() {
+    fails_with(
+        &["--set", "supply.current_a=abc"],
+        None,
+        &["--set", "supply.current_a", "expected f64"],
+    );
+    fails_with(&["--set", "nonsense"], None, &["expected KEY=VALUE"]);
+}
+
+#[test]
+fn missing_template_file() {
+    fails_with(&["nothere.toml"], None, &["nothere.toml", "cannot read"]);
+}
+
+#[test]
+fn overlapping_parts_name_both() {
+    // Both contacts on the same base edge.
+    let text = std::fs::read_to_string(template())
+        .unwrap()
+        .replace("parent = \"frame.left\"", "parent = \"frame.right\"");
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("t.toml"), text).unwrap();
+    let o = cutfold(&["build", "t.toml", "-o", "out"], dir.path());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("overlap"), "{err}");
+    assert!(
+        err.contains("contact_left.post") && err.contains("contact_right.post"),
+        "{err}"
+    );
+    assert!(err.contains("mm²"), "{err}");
+    assert!(!dir.path().join("out").exists());
+}
+
+#[test]
+fn help_is_there_for_every_command() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["--help"],
+        vec!["build", "--help"],
+        vec!["period", "--help"],
+    ] {
+        let o = cutfold(&args, dir.path());
+        assert!(o.status.success());
+        assert!(String::from_utf8_lossy(&o.stdout).contains("Usage"));
+    }
+}
+
+#[test]
+fn output_does_not_depend_on_the_time_zone() {
+    let golden = concat!(env!("CARGO_MANIFEST_DIR"), "/patterns/oscillator.dxf");
+    for tz in ["UTC", "Asia/Kolkata", "America/New_York"] {
+        let dir = tempfile::tempdir().unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_cutfold"))
+            .args(["build", &template(), "-o", "o"])
+            .env("TZ", tz)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        assert!(o.status.success());
+        let a = std::fs::read(dir.path().join("o/oscillator.dxf")).unwrap();
+        assert!(
+            a == std::fs::read(golden).unwrap(),
+            "DXF differs under TZ={tz}"
+        );
+    }
+}

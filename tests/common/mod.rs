@@ -1,0 +1,33 @@
+//! Helpers shared by the integration tests.
+#![allow(dead_code)]
+
+use cutfold::build::{build, Built};
+use cutfold::template::{load, Source};
+
+/// Builds the reference oscillator with overrides.
+pub fn reference(sets: &[&str]) -> Built {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let design = load(&Source::reference(), &sets).expect("reference loads");
+    build(&design).expect("reference builds")
+}
+
+/// Builds a template file with overrides.
+pub fn template(path: &str, sets: &[&str]) -> Built {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let src = Source::from_file(path).expect("template readable");
+    let design = load(&src, &sets).unwrap_or_else(|e| panic!("{path}: {e}"));
+    build(&design).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+/// Every template in templates/, sorted.
+pub fn templates() -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/templates"))
+        .expect("templates folder")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .map(|p| p.display().to_string())
+        .collect();
+    v.sort();
+    v
+}
