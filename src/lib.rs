@@ -24,7 +24,9 @@ pub mod export;
 pub mod folded;
 pub mod geom;
 pub mod model;
+pub mod plot;
 pub mod sheet;
+pub mod study;
 pub mod template;
 
 pub use error::Error;

@@ -31,6 +31,92 @@ enum Command {
     ///
     /// Example: cutfold period templates/oscillator.toml --set actuator.length_mm=80 --json
     Period(PeriodArgs),
+    /// Fit the actuator's C_th and λ to measured (current, period) pairs.
+    ///
+    /// DATA.csv needs columns current_a and period_s (others are ignored).
+    /// Writes DIR/<data>.constants.toml (pass it back with --constants) and
+    /// DIR/<data>.fit.svg.
+    ///
+    /// Example: cutfold fit measurements.csv --json
+    Fit(FitArgs),
+    /// Sweep one or two parameters: CSV, JSON and an SVG plot of T_osc.
+    ///
+    /// Example: cutfold sweep templates/oscillator.toml --vary supply.current_a=0.53:0.66:0.005 -o out/
+    Sweep(SweepArgs),
+    /// Inverse design: find the value of a parameter that gives a target
+    /// period. Exits with status 1 when no value in the range can.
+    ///
+    /// Example: cutfold solve templates/oscillator.toml --period 6 --for supply.current_a
+    Solve(SolveArgs),
+    /// Time-domain simulation of both actuators, the beam and the contacts:
+    /// CSV trace, SVG plot, start-up transient and steady period.
+    ///
+    /// Example: cutfold simulate templates/oscillator.toml --duration 60 -o out/
+    Simulate(SimulateArgs),
+}
+
+#[derive(Args)]
+struct FitArgs {
+    /// CSV file with columns current_a,period_s.
+    data: String,
+    /// Template whose other constants the fit keeps (default: reference).
+    #[arg(long)]
+    template: Option<String>,
+    /// Output folder for the fragment and the plot.
+    #[arg(short, long, default_value = "out")]
+    output: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct SweepArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    /// KEY=FROM:TO:STEP; give it twice for a 2-D grid.
+    #[arg(long, required = true, value_name = "KEY=FROM:TO:STEP")]
+    vary: Vec<String>,
+    /// Output folder.
+    #[arg(short, long, default_value = "out")]
+    output: PathBuf,
+}
+
+#[derive(Args)]
+struct SolveArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    /// Target period, s.
+    #[arg(long)]
+    period: f64,
+    /// Key to solve for, e.g. supply.current_a, actuator.length_mm,
+    /// parts.frame.flat_length_mm.
+    #[arg(long = "for", value_name = "KEY")]
+    key: String,
+    /// Range to search, LO:HI (default: a range suited to the key).
+    #[arg(long, value_name = "LO:HI")]
+    range: Option<String>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct SimulateArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    /// Simulated time, s.
+    #[arg(long, default_value_t = 60.0)]
+    duration: f64,
+    /// Sampling interval of the trace, s.
+    #[arg(long, default_value_t = 0.01)]
+    sample: f64,
+    /// Output folder.
+    #[arg(short, long, default_value = "out")]
+    output: PathBuf,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
 }
 
 #[derive(Args, Clone)]
@@ -41,6 +127,10 @@ struct DesignArgs {
     /// (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     sets: Vec<String>,
+    /// Merge a constants fragment over the template (e.g. the output of
+    /// `cutfold fit`); repeatable, applied before --set.
+    #[arg(long = "constants", value_name = "FILE")]
+    constants: Vec<String>,
 }
 
 #[derive(Args)]
@@ -76,12 +166,22 @@ impl Fail {
     }
 }
 
-fn load(args: &DesignArgs) -> Result<(Source, Built), Fail> {
+fn sources(args: &DesignArgs) -> Result<(Source, Vec<Source>), Fail> {
     let source = match &args.template {
         Some(path) => Source::from_file(path).map_err(|e| Fail::input(e.to_string()))?,
         None => Source::reference(),
     };
-    let design = template::load(&source, &args.sets).map_err(|e| Fail::input(e.to_string()))?;
+    let mut frags = Vec::new();
+    for c in &args.constants {
+        frags.push(Source::from_file(c).map_err(|e| Fail::input(e.to_string()))?);
+    }
+    Ok((source, frags))
+}
+
+fn load(args: &DesignArgs) -> Result<(Source, Built), Fail> {
+    let (source, frags) = sources(args)?;
+    let design =
+        template::load_with(&source, &frags, &args.sets).map_err(|e| Fail::input(e.to_string()))?;
     let built = build(&design).map_err(|e| build_fail(&source, &args.sets, e))?;
     Ok((source, built))
 }
@@ -277,6 +377,7 @@ fn main() -> ExitCode {
             design: DesignArgs {
                 template: None,
                 sets: Vec::new(),
+                constants: Vec::new(),
             },
             output: PathBuf::from("out"),
             stroke_mm: 0.025,
@@ -284,6 +385,10 @@ fn main() -> ExitCode {
         .map(|_| ExitCode::SUCCESS),
         Some(Command::Build(a)) => run_build(&a).map(|_| ExitCode::SUCCESS),
         Some(Command::Period(a)) => run_period(&a),
+        Some(Command::Fit(a)) => run_fit(&a),
+        Some(Command::Sweep(a)) => run_sweep(&a),
+        Some(Command::Solve(a)) => run_solve(&a),
+        Some(Command::Simulate(a)) => run_simulate(&a),
     };
     match result {
         Ok(code) => code,
@@ -292,4 +397,298 @@ fn main() -> ExitCode {
             ExitCode::from(f.code)
         }
     }
+}
+
+fn lib_fail(source: &Source, sets: &[String], e: Error) -> Fail {
+    match e {
+        Error::Input(i) => Fail::input(i.to_string()),
+        Error::Build(b) => build_fail(source, sets, b),
+        w @ Error::Write { .. } => write_fail(w),
+    }
+}
+
+fn write(dir: &std::path::Path, name: &str, bytes: &[u8]) -> Result<(), Fail> {
+    let path = dir.join(name);
+    export::write_atomic(&path, bytes).map_err(write_fail)?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
+}
+
+fn run_fit(args: &FitArgs) -> Result<ExitCode, Fail> {
+    let text = std::fs::read_to_string(&args.data)
+        .map_err(|e| Fail::input(format!("{}: cannot read the data: {e}", args.data)))?;
+    let points =
+        cutfold::model::fit::read_csv(&args.data, &text).map_err(|e| Fail::input(e.to_string()))?;
+    let (_, built) = load(&DesignArgs {
+        template: args.template.clone(),
+        sets: Vec::new(),
+        constants: Vec::new(),
+    })?;
+    let inp = &built.inputs;
+    // Points the design cannot reach at all make the fit meaningless.
+    let f = cutfold::model::fit::fit(inp, &points)
+        .map_err(|e| Fail::input(format!("{}: {e}", args.data)))?;
+    let stem = std::path::Path::new(&args.data)
+        .file_stem()
+        .map_or("data".to_string(), |s| s.to_string_lossy().to_string());
+    write(
+        &args.output,
+        &format!("{stem}.constants.toml"),
+        cutfold::model::fit::fragment(&f).as_bytes(),
+    )?;
+    let mut fitted = inp.clone();
+    let scale = fitted.actuators[0].length_mm / fitted.reference_length_mm;
+    for a in &mut fitted.actuators {
+        a.c_th_ws_per_c = f.c_th * scale;
+        a.lambda_w_per_c = f.lambda * scale;
+        a.tau_cool_s = f.tau_s;
+    }
+    let curve = |i: f64| {
+        let mut x = fitted.clone();
+        x.current_a = i;
+        cutfold::model::predict_with(&x, false).t_osc_eq2_s
+    };
+    write(
+        &args.output,
+        &format!("{stem}.fit.svg"),
+        cutfold::plot::fit_svg(&points, &curve).as_bytes(),
+    )?;
+    if args.json {
+        let v = export::json::round(serde_json::to_value(&f).unwrap_or_default());
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        let pm = |u: Option<f64>| {
+            u.map_or(" (no degrees of freedom)".to_string(), |u| {
+                format!(" ± {u:.3e}")
+            })
+        };
+        println!(
+            "fit of {} points (Eq. 2, other constants from the template):",
+            f.points
+        );
+        println!("  C_th   = {:.4e} W·s/°C{}", f.c_th, pm(f.c_th_uncertainty));
+        println!(
+            "  lambda = {:.4e} W/°C{}",
+            f.lambda,
+            pm(f.lambda_uncertainty)
+        );
+        println!("  tau    = {:.4} s", f.tau_s);
+        println!(
+            "  R²     = {}; RMS residual {:.4} s",
+            f.r2.map_or("n/a".to_string(), |r| format!("{r:.6}")),
+            f.rms_residual_s
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn study(args: &DesignArgs) -> Result<(Source, cutfold::study::Study), Fail> {
+    let (source, frags) = sources(args)?;
+    let st = cutfold::study::Study::new(source.clone(), frags, args.sets.clone())
+        .map_err(|e| lib_fail(&source, &args.sets, e))?;
+    Ok((source, st))
+}
+
+fn run_sweep(args: &SweepArgs) -> Result<ExitCode, Fail> {
+    use cutfold::study::{sweep, Vary};
+    if args.vary.len() > 2 {
+        return Err(Fail::input("--vary: at most two (a 2-D grid)".into()));
+    }
+    let vary: Vec<Vary> = args
+        .vary
+        .iter()
+        .map(|v| Vary::parse(v).map_err(|e| Fail::input(e.to_string())))
+        .collect::<Result<_, _>>()?;
+    let (source, st) = study(&args.design)?;
+    let total: usize = vary.iter().map(Vary::count).product();
+    let bar = indicatif::ProgressBar::new(total as u64);
+    if total < 20_000 {
+        bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
+    }
+    let rows = sweep(&st, &vary, &|n| bar.set_position(n as u64))
+        .map_err(|e| lib_fail(&source, &args.design.sets, e))?;
+    bar.finish_and_clear();
+    let stem = format!("{}.sweep", st.design.design.name);
+    write(
+        &args.output,
+        &format!("{stem}.csv"),
+        export::table::csv(&vary, &rows).as_bytes(),
+    )?;
+    write(
+        &args.output,
+        &format!("{stem}.json"),
+        export::table::json(&vary, &rows).as_bytes(),
+    )?;
+    write(
+        &args.output,
+        &format!("{stem}.svg"),
+        cutfold::plot::sweep_svg(&vary, &rows).as_bytes(),
+    )?;
+    let osc: Vec<&cutfold::study::Row> = rows.iter().filter(|r| r.oscillates).collect();
+    println!("{} points, {} oscillate", rows.len(), osc.len());
+    if vary.len() == 1 && !osc.is_empty() {
+        let lo = osc.first().map(|r| r.values[0]).unwrap_or_default();
+        let hi = osc.last().map(|r| r.values[0]).unwrap_or_default();
+        println!("  oscillates for {} from {lo} to {hi}", vary[0].key);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn run_solve(args: &SolveArgs) -> Result<ExitCode, Fail> {
+    if !(args.period.is_finite() && args.period > 0.0) {
+        return Err(Fail::input(format!(
+            "--period: expected a positive number of seconds, found {}",
+            args.period
+        )));
+    }
+    let (source, st) = study(&args.design)?;
+    let p = &st.built.prediction;
+    let (lo, hi) = match &args.range {
+        Some(r) => {
+            let bad = || Fail::input(format!("--range {r}: expected LO:HI with LO < HI"));
+            let (a, b) = r.split_once(':').ok_or_else(bad)?;
+            let (a, b): (f64, f64) = (
+                a.trim().parse().map_err(|_| bad())?,
+                b.trim().parse().map_err(|_| bad())?,
+            );
+            if !(a.is_finite() && b.is_finite() && a < b) {
+                return Err(bad());
+            }
+            (a, b)
+        }
+        None => default_range(&st, &args.key, p)?,
+    };
+    let sol = st
+        .solve(&args.key, args.period, lo, hi, 400)
+        .map_err(|e| lib_fail(&source, &args.design.sets, e))?;
+    if args.json {
+        let v = export::json::round(serde_json::to_value(&sol).unwrap_or_default());
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else if sol.values.is_empty() {
+        println!("{}", sol.explain().unwrap_or_default());
+    } else {
+        for v in &sol.values {
+            println!("{} = {v:.6} gives T_osc = {:.3} s", args.key, args.period);
+        }
+    }
+    Ok(if sol.values.is_empty() {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+/// A sensible search range for a key when the user gives none.
+fn default_range(
+    st: &cutfold::study::Study,
+    key: &str,
+    p: &cutfold::model::Prediction,
+) -> Result<(f64, f64), Fail> {
+    Ok(match key {
+        "supply.current_a" => {
+            let lo = p.i_min_a.unwrap_or(0.01) * (1.0 + 1e-6);
+            let hi = p
+                .stall
+                .as_ref()
+                .and_then(|s| s.i_stall_a)
+                .unwrap_or(lo * 3.0);
+            (lo, hi.max(lo * 1.01))
+        }
+        "actuator.length_mm" | "actuator.second_length_mm" => (20.0, 500.0),
+        _ => {
+            let base = lookup(&st.built, key).ok_or_else(|| {
+                Fail::input(format!(
+                    "--for {key}: not a numeric key of this design; give --range LO:HI"
+                ))
+            })?;
+            if base == 0.0 {
+                return Err(Fail::input(format!(
+                    "--for {key}: its value is 0; give --range LO:HI"
+                )));
+            }
+            let (a, b) = (base * 0.5, base * 2.0);
+            (a.min(b), a.max(b))
+        }
+    })
+}
+
+/// The numeric value of a dotted key in the built design's parameters.
+fn lookup(built: &Built, key: &str) -> Option<f64> {
+    let r = export::json::report(built);
+    let mut v = &r["parameters"];
+    for seg in key.split('.') {
+        v = v.get(seg)?;
+    }
+    v.as_f64()
+}
+
+fn run_simulate(args: &SimulateArgs) -> Result<ExitCode, Fail> {
+    if !(args.duration.is_finite() && args.duration > 0.0 && args.duration <= 36_000.0) {
+        return Err(Fail::input(format!(
+            "--duration: expected 0 to 36000 s, found {}",
+            args.duration
+        )));
+    }
+    if !(args.sample.is_finite() && args.sample >= 1e-4 && args.sample <= args.duration) {
+        return Err(Fail::input(format!(
+            "--sample: expected 0.0001 s to the duration, found {}",
+            args.sample
+        )));
+    }
+    let (_, built) = load(&args.design)?;
+    let sim = cutfold::model::simulate::simulate(&built.inputs, args.duration, args.sample);
+    let closed = built.prediction.t_osc_leftover_s;
+    let stem = format!("{}.sim", built.design.design.name);
+    write(
+        &args.output,
+        &format!("{stem}.csv"),
+        export::table::trace_csv(&sim).as_bytes(),
+    )?;
+    write(
+        &args.output,
+        &format!("{stem}.svg"),
+        cutfold::plot::trace_svg(&sim).as_bytes(),
+    )?;
+    let rel = match (sim.steady_period_s, closed) {
+        (Some(s), Some(c)) => Some((s - c) / c),
+        _ => None,
+    };
+    if args.json {
+        let v = serde_json::json!({
+            "design": built.design.design.name,
+            "current_a": built.inputs.current_a,
+            "steady_period_s": sim.steady_period_s,
+            "closed_form_period_s": closed,
+            "relative_difference": rel,
+            "eq2_period_s": built.prediction.t_osc_eq2_s,
+            "first_period_s": sim.first_period_s,
+            "transient_s": sim.transient_s,
+            "snaps": sim.snaps.len(),
+            "periods_s": sim.periods_s,
+            "dt_s": sim.dt_s,
+        });
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&export::json::round(v)).unwrap_or_default()
+        );
+    } else {
+        let s = |v: Option<f64>| v.map_or("none".to_string(), |t| format!("{t:.4} s"));
+        println!("{} snaps in {} s", sim.snaps.len(), args.duration);
+        println!("  steady period (simulated): {}", s(sim.steady_period_s));
+        println!("  closed form, leftover heat: {}", s(closed));
+        println!(
+            "  Eq. 2 (pulls from ambient): {}",
+            s(built.prediction.t_osc_eq2_s)
+        );
+        println!(
+            "  first period {}; settled after {}",
+            s(sim.first_period_s),
+            s(sim.transient_s)
+        );
+    }
+    Ok(if sim.steady_period_s.is_some() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
 }

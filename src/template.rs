@@ -245,6 +245,65 @@ pub struct JoinSpec {
 
 /// Loads a template with `--set` overrides and checks every value.
 pub fn load(source: &Source, sets: &[String]) -> Result<Design, InputError> {
+    load_with(source, &[], sets)
+}
+
+/// Deep-merges `from` into `into` (tables merge, values replace).
+fn merge(into: &mut toml::Table, from: toml::Table) {
+    for (k, v) in from {
+        match (into.get_mut(&k), v) {
+            (Some(toml::Value::Table(a)), toml::Value::Table(b)) => merge(a, b),
+            (_, v) => {
+                into.insert(k, v);
+            }
+        }
+    }
+}
+
+fn parse_table(source: &Source) -> Result<toml::Table, InputError> {
+    if let Err(e) = toml::de::DeTable::parse(&source.text) {
+        return Err(InputError::Syntax {
+            at: locate(source, e.span().map(|s| s.start)),
+            message: e.message().trim().to_string(),
+        });
+    }
+    toml::from_str(&source.text).map_err(|e| InputError::Syntax {
+        at: locate(source, e.span().map(|s| s.start)),
+        message: e.message().trim().to_string(),
+    })
+}
+
+/// Leaf key paths of a table, dotted.
+fn leaf_keys(t: &toml::Table, prefix: &str, out: &mut Vec<String>) {
+    for (k, v) in t {
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        match v {
+            toml::Value::Table(inner) => leaf_keys(inner, &key, out),
+            _ => out.push(key),
+        }
+    }
+}
+
+/// Loads a template, merges constant fragments (`--constants FILE`, e.g.
+/// the output of `cutfold fit`) over it, then applies `--set` overrides.
+pub fn load_with(
+    source: &Source,
+    fragments: &[Source],
+    sets: &[String],
+) -> Result<Design, InputError> {
+    let mut frag_keys: Vec<(usize, String)> = Vec::new();
+    let mut merged = Vec::new();
+    for (i, f) in fragments.iter().enumerate() {
+        let t = parse_table(f)?;
+        let mut keys = Vec::new();
+        leaf_keys(&t, "", &mut keys);
+        frag_keys.extend(keys.into_iter().map(|k| (i, k)));
+        merged.push(t);
+    }
     let spans = match toml::de::DeTable::parse(&source.text) {
         Ok(t) => t,
         Err(e) => {
@@ -258,6 +317,9 @@ pub fn load(source: &Source, sets: &[String]) -> Result<Design, InputError> {
         at: locate(source, e.span().map(|s| s.start)),
         message: e.message().trim().to_string(),
     })?;
+    for t in merged {
+        merge(&mut table, t);
+    }
     let mut set_keys = Vec::new();
     for arg in sets {
         let (key, value) = parse_set(arg)?;
@@ -268,14 +330,33 @@ pub fn load(source: &Source, sets: &[String]) -> Result<Design, InputError> {
         })?;
         set_keys.push(key);
     }
+    // A key a fragment set (and no --set overrode) is reported in the
+    // fragment's file.
+    let located = |key: &str, message: String| -> InputError {
+        let in_set = set_keys
+            .iter()
+            .any(|s| s == key || key.starts_with(&format!("{s}.")));
+        if !in_set {
+            if let Some((i, _)) = frag_keys.iter().find(|(_, k)| k == key) {
+                let f = &fragments[*i];
+                if let Ok(sp) = toml::de::DeTable::parse(&f.text) {
+                    return InputError::Value {
+                        at: locate(f, find_span(&sp, key)),
+                        key: key.to_string(),
+                        message,
+                    };
+                }
+            }
+        }
+        value_error(source, &spans, &set_keys, key, message)
+    };
     let design: Design =
         serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
             let key = e.path().to_string();
             let message = e.inner().message().trim().to_string();
-            value_error(source, &spans, &set_keys, &key, message)
+            located(&key, message)
         })?;
-    check_design(&design)
-        .map_err(|(key, message)| value_error(source, &spans, &set_keys, &key, message))?;
+    check(&design).map_err(|(key, message)| located(&key, message))?;
     Ok(design)
 }
 
@@ -488,7 +569,8 @@ pub fn check_range(
     }
 }
 
-fn check_design(d: &Design) -> Result<(), (String, String)> {
+/// Checks every value of a design; the error is (key, message).
+pub fn check(d: &Design) -> Result<(), (String, String)> {
     if d.design.name.is_empty()
         || !d
             .design

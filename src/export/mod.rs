@@ -9,6 +9,7 @@ pub mod dxf;
 pub mod json;
 pub mod png;
 pub mod svg;
+pub mod table;
 
 use crate::build::Built;
 use crate::error::Error;

@@ -5,6 +5,8 @@
 //! equation, its assumptions and its sources.
 
 pub mod beam;
+pub mod fit;
+pub mod simulate;
 
 pub mod thermal;
 
@@ -61,6 +63,8 @@ pub struct Inputs {
     pub switches: u32,
     /// Actuator of switch 1 and 2.
     pub actuators: [ActuatorConstants; 2],
+    /// Length the template's actuator constants are given at, mm.
+    pub reference_length_mm: f64,
     /// Snap of half 1 (switch 1 pulling) and half 2.
     pub halves: [SnapHalf; 2],
     /// Beam geometry used.
@@ -97,17 +101,10 @@ pub fn water_lambda_w_per_c() -> f64 {
         c.pull_from_ambient_s(n, paper::WATER_CURRENT_A)
             .map_or(f64::INFINITY, |h| 2.0 * h)
     };
-    // The period rises monotonically with λ at fixed current.
-    let (mut lo, mut hi) = (1e-4, 10.0);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if period(mid) > paper::WATER_PERIOD_S {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    // The period rises monotonically with λ at fixed current; beyond the
+    // threshold it is infinite, so clamp it for the root finder.
+    let f = |l: f64| period(l).min(1e6) - paper::WATER_PERIOD_S;
+    thermal::root(1e-4, 10.0, f).unwrap_or(f64::NAN)
 }
 
 /// Resolves the model inputs of a design.
@@ -218,6 +215,7 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         current_a: design.supply.current_a,
         switches: derived.switches,
         actuators,
+        reference_length_mm: a.reference_length_mm,
         halves,
         beam: derived.beam,
         heat_model: design.model.heat.clone(),
@@ -265,6 +263,9 @@ pub struct Prediction {
     pub reasons: Vec<String>,
     /// What limits the prediction, in words with numbers.
     pub warnings: Vec<String>,
+    /// Short code of what stops oscillation: `not-bistable`, `no-force`,
+    /// `below-threshold`, `no-steady-state`, `stall`; `None` if it runs.
+    pub limit: Option<&'static str>,
     /// Eq. 2 period (each pull from ambient), s.
     pub t_osc_eq2_s: Option<f64>,
     /// Steady period with leftover heat, s.
@@ -283,8 +284,15 @@ pub struct Prediction {
 /// Upper end of current searches, A.
 const MAX_CURRENT_A: f64 = 20.0;
 
-/// Evaluates the model.
+/// Evaluates the model with every message and the stall current.
 pub fn predict(inp: &Inputs) -> Prediction {
+    predict_with(inp, true)
+}
+
+/// Evaluates the model; `full = false` skips the stall-current search and
+/// the words (for sweeps over millions of points): `limit` still says what
+/// stops oscillation.
+pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     let i = inp.current_a;
     let [a1, a2] = &inp.actuators;
     let [h1, h2] = &inp.halves;
@@ -298,13 +306,17 @@ pub fn predict(inp: &Inputs) -> Prediction {
         (i_min.is_finite() && i_min > 0.0 && inp.beam.precompression_mm() > 0.0).then_some(i_min);
     let mut reasons = Vec::new();
     let mut warnings = Vec::new();
+    let mut limit: Option<&'static str> = None;
     let g = &inp.beam;
     let bistable = g.precompression_mm() > 0.0;
     if !bistable {
-        reasons.push(format!(
+        limit = limit.or(Some("not-bistable"));
+        if full {
+            reasons.push(format!(
             "the beam is not precompressed: flat length {:.3} mm is not longer than the clamp span {:.3} mm, so it is not bistable",
             g.flat_length_mm, g.span_mm
         ));
+        }
     }
     for (k, (a, h)) in [(a1, h1), (a2, h2)]
         .iter()
@@ -312,14 +324,19 @@ pub fn predict(inp: &Inputs) -> Prediction {
         .take(inp.switches as usize)
     {
         if h.n_n <= 0.0 {
-            reasons.push(format!(
+            limit = limit.or(Some("no-force"));
+            if full {
+                reasons.push(format!(
                 "switch {}: the snap needs no actuator force (N = {:.4} N); check the beam values",
                 k + 1,
                 h.n_n
             ));
+            }
         } else if a.x(h.n_n, i) >= 1.0 {
+            limit = limit.or(Some("below-threshold"));
             let steady = a.c_t_n_per_c * i * i * a.r_ohm / a.lambda_w_per_c;
-            reasons.push(format!(
+            if full {
+                reasons.push(format!(
                 "switch {}: supply current {:.3} A is below the threshold I_min = {:.4} A: the actuator's steady thermal force c_T·I²R/λ = {:.3} N never reaches the N = {:.3} N the snap needs",
                 k + 1,
                 i,
@@ -327,9 +344,10 @@ pub fn predict(inp: &Inputs) -> Prediction {
                 steady,
                 h.n_n
             ));
+            }
         }
     }
-    let can_pull = reasons.is_empty() && i > 0.0;
+    let can_pull = limit.is_none() && i > 0.0;
     let snaps = 2.0 * inp.snap_duration_s;
     let (eq2, eq2_halves) = if can_pull {
         let p1 = a1.pull_from_ambient_s(h1.n_n, i);
@@ -355,10 +373,15 @@ pub fn predict(inp: &Inputs) -> Prediction {
     };
     let leftover = steady.map(|(x, y)| x + y + snaps);
     if can_pull && two && steady.is_none() {
-        let msg = format!(
+        let msg = if !full {
+            String::new()
+        } else {
+            format!(
             "at {i:.3} A the released actuator does not cool below the threshold before the other one snaps (leftover-heat model has no steady state): heat accumulates until both stay taut"
-        );
+        )
+        };
         if inp.heat_model == "leftover" {
+            limit = limit.or(Some("no-steady-state"));
             reasons.push(msg);
         } else {
             warnings.push(msg);
@@ -380,33 +403,42 @@ pub fn predict(inp: &Inputs) -> Prediction {
     };
     if !cooling_ok {
         if let Some([x, y]) = halves_used {
-            warnings.push(format!(
+            if full {
+                warnings.push(format!(
                 "a half-period of {:.3} s is shorter than T_cool = {:.3} s (time for a released actuator's leftover force to fall to {:.0} % of the threshold): each pull starts warm; the leftover-heat model predicts {}",
                 x.min(y),
                 t_cool,
                 inp.cooling_fraction * 100.0,
                 leftover.map_or("no steady oscillation".to_string(), |t| format!("{t:.3} s"))
             ));
+            }
         }
     }
 
     let stall = if two && bistable {
-        Some(stall_check(inp, i))
+        Some(stall_check(inp, i, full, steady))
     } else {
         None
     };
     if let Some(s) = &stall {
         if can_pull && s.margin_n_per_mm < 0.0 {
-            reasons.push(format!(
+            limit = limit.or(Some("stall"));
+            if full {
+                reasons.push(format!(
                 "at {:.3} A the two taut actuators act as a {:.3} N/mm centring spring, stiffer than the beam's falling stiffness {:.3} N/mm: the beam stops midway (stall{})",
                 i,
                 s.centring_stiffness_n_per_mm,
                 s.falling_stiffness_n_per_mm,
                 s.i_stall_a.map_or(String::new(), |v| format!(" above {v:.3} A"))
             ));
+            }
         }
     }
-    let oscillates = reasons.is_empty() && halves_used.is_some();
+    let oscillates = limit.is_none() && halves_used.is_some();
+    if !full {
+        reasons.clear();
+        warnings.clear();
+    }
     let t_osc = if oscillates {
         match inp.heat_model.as_str() {
             "leftover" => leftover,
@@ -426,6 +458,7 @@ pub fn predict(inp: &Inputs) -> Prediction {
         oscillates,
         reasons,
         warnings,
+        limit,
         t_osc_eq2_s: eq2,
         t_osc_leftover_s: leftover,
         t_cool_s: t_cool,
@@ -446,44 +479,39 @@ fn falling_stiffness(inp: &Inputs) -> f64 {
 /// released one's |k| times the fraction of its pull it still holds when
 /// the next pull starts (leftover heat, steady state; 1 when no steady
 /// state exists).
-fn centring_stiffness(inp: &Inputs, current_a: f64) -> f64 {
+fn centring_stiffness(inp: &Inputs, steady: Option<(f64, f64)>) -> f64 {
     let [a1, a2] = &inp.actuators;
-    let [h1, h2] = &inp.halves;
     let k = a1.k_n_per_mm.abs().max(a2.k_n_per_mm.abs());
-    let held = match thermal::steady_halves_s(a1, h1.n_n, a2, h2.n_n, current_a) {
+    let held = match steady {
         Some((t1, t2)) => (-t1 / a2.tau_cool_s).exp().max((-t2 / a1.tau_cool_s).exp()),
         None => 1.0,
     };
     k * (1.0 + held)
 }
 
-fn stall_check(inp: &Inputs, current_a: f64) -> Stall {
+fn stall_check(inp: &Inputs, current_a: f64, search: bool, steady: Option<(f64, f64)>) -> Stall {
     let fall = falling_stiffness(inp);
-    let margin = |i: f64| fall - centring_stiffness(inp, i);
     let [a1, a2] = &inp.actuators;
     let [h1, h2] = &inp.halves;
+    let margin = |i: f64| {
+        fall - centring_stiffness(inp, thermal::steady_halves_s(a1, h1.n_n, a2, h2.n_n, i))
+    };
     let i_min = a1.i_min_a(h1.n_n).max(a2.i_min_a(h2.n_n));
-    let i_stall = if !(i_min.is_finite() && i_min > 0.0) || margin(MAX_CURRENT_A) > 0.0 {
+    let i_stall = if !(search && i_min.is_finite() && i_min > 0.0) || margin(MAX_CURRENT_A) > 0.0 {
         None
     } else {
-        // The held fraction rises with current, so the margin falls:
-        // bisect for its zero above I_min.
-        let (mut lo, mut hi) = (i_min * (1.0 + 1e-9), MAX_CURRENT_A);
+        // The held fraction rises with current, so the margin falls: its
+        // zero above I_min is the stall current.
+        let lo = i_min * (1.0 + 1e-9);
         if margin(lo) <= 0.0 {
             Some(lo)
         } else {
-            for _ in 0..100 {
-                let mid = 0.5 * (lo + hi);
-                if margin(mid) > 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            Some(0.5 * (lo + hi))
+            thermal::root(lo, MAX_CURRENT_A, margin)
         }
     };
-    let centring = centring_stiffness(inp, current_a);
+    // The steady state at this current was solved already (when it pulls).
+    let steady = steady.or_else(|| thermal::steady_halves_s(a1, h1.n_n, a2, h2.n_n, current_a));
+    let centring = centring_stiffness(inp, steady);
     Stall {
         falling_stiffness_n_per_mm: fall,
         centring_stiffness_n_per_mm: centring,

@@ -69,10 +69,12 @@ impl ActuatorConstants {
 ///
 /// For identical halves this is the closed form of BRIEF §2:
 /// `(1 − u^(1+r)) / (1 − u) = 1/x`, `u = e^(−T_half/τ)`, `r = τ/τ_c`.
-/// Solved by fixed-point iteration on the pair of half-periods, which
-/// contracts because each half depends on the other only through
-/// `e^(−T/τ_c) < 1`; returns `None` when no steady state exists (heat
-/// accumulates until both actuators stay taut).
+/// In general the steady half-period of switch 1 is the positive fixed
+/// point of `T ↦ g_a(g_b(T))`, where `g` maps the other half's length to
+/// this half's pull time. `T = 0` is always a fixed point (heat
+/// accumulation); the positive one is found by bisection between a tiny
+/// time and the pull from ambient (the longest possible). Returns `None`
+/// when no positive steady state exists.
 pub fn steady_halves_s(
     a: &ActuatorConstants,
     n_a: f64,
@@ -80,20 +82,20 @@ pub fn steady_halves_s(
     n_b: f64,
     current_a: f64,
 ) -> Option<(f64, f64)> {
-    let mut ta = a.pull_from_ambient_s(n_a, current_a)?;
-    let mut tb = b.pull_from_ambient_s(n_b, current_a)?;
-    for _ in 0..10_000 {
-        let na = a.pull_from_warm_s(n_a, current_a, tb)?;
-        let nb = b.pull_from_warm_s(n_b, current_a, na)?;
-        let done = (na - ta).abs() < 1e-13 * na.max(1e-9) && (nb - tb).abs() < 1e-13 * nb.max(1e-9);
-        ta = na;
-        tb = nb;
-        if done {
-            break;
-        }
+    let t_max = a.pull_from_ambient_s(n_a, current_a)?;
+    b.pull_from_ambient_s(n_b, current_a)?;
+    let round = |t: f64| -> Option<f64> {
+        let tb = b.pull_from_warm_s(n_b, current_a, t)?;
+        a.pull_from_warm_s(n_a, current_a, tb)
+    };
+    let h = |t: f64| round(t).map_or(f64::NAN, |r| r - t);
+    let lo = t_max * 1e-9;
+    if h(lo).is_nan() || h(lo) <= 0.0 {
+        return None;
     }
-    // A steady state that collapses to zero time is heat accumulation.
-    (ta > 1e-9 && tb > 1e-9 && ta.is_finite() && tb.is_finite()).then_some((ta, tb))
+    let ta = root(lo, t_max, h)?;
+    let tb = b.pull_from_warm_s(n_b, current_a, ta)?;
+    (ta > 1e-9 && tb > 1e-9).then_some((ta, tb))
 }
 
 /// Symmetric closed form: solves `(1 − u^(1+r)) / (1 − u) = 1/x` for
@@ -109,17 +111,37 @@ pub fn symmetric_leftover_half_s(x: f64, tau_s: f64, tau_cool_s: f64) -> Option<
     if f(1.0 - 1e-15) <= 0.0 {
         return None;
     }
-    let (mut lo, mut hi) = (0.0_f64, 1.0 - 1e-15);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if f(mid) > 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    let u = 0.5 * (lo + hi);
+    let u = root(0.0, 1.0 - 1e-15, f)?;
     Some(-tau_s * u.ln())
+}
+
+/// Convergence test for [`root`]: the bracket narrower than 1e-14 of its
+/// scale, or an exact zero.
+struct Tol {
+    scale: f64,
+}
+
+impl roots::Convergency<f64> for Tol {
+    fn is_root_found(&mut self, y: f64) -> bool {
+        y == 0.0
+    }
+    fn is_converged(&mut self, a: f64, b: f64) -> bool {
+        (a - b).abs() <= 1e-14 * self.scale
+    }
+    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+        iter >= 200
+    }
+}
+
+/// Brent's method (the roots crate) on a bracket `[lo, hi]` whose ends
+/// have opposite signs.
+pub fn root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
+    let mut tol = Tol {
+        scale: lo.abs().max(hi.abs()).max(1e-300),
+    };
+    roots::find_root_brent(lo, hi, f, &mut tol)
+        .ok()
+        .filter(|x| x.is_finite())
 }
 
 #[cfg(test)]
