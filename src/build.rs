@@ -10,7 +10,8 @@
 //! ```
 
 use crate::components::{
-    self, actuator_anchors::ActuatorAnchors, beam_frame::BeamFrame, biased_contact::BiasedContact,
+    self, actuator_anchors::ActuatorAnchors, agitator::Agitator, beam_frame::BeamFrame,
+    biased_contact::BiasedContact, led_panel::LedPanel, paddle::Paddle, stabilizer::Stabilizer,
     Component, Context,
 };
 use crate::compose::{Assembly, Part};
@@ -47,6 +48,10 @@ pub struct FoldedReport {
     pub precompression_mm: f64,
     /// Arch rise h, mm.
     pub rise_mm: f64,
+    /// LED sites on LED panels (0 without a panel).
+    pub led_sites: usize,
+    /// LED sites of array 1 (switch 1) and array 2 (switch 2).
+    pub led_arrays: [usize; 2],
 }
 
 /// A built design: sheet, folded state and prediction.
@@ -72,6 +77,10 @@ enum Kind {
     Frame(BeamFrame),
     Contact(BiasedContact),
     Anchors(ActuatorAnchors),
+    Paddle(Paddle),
+    Stabilizer(Stabilizer),
+    Led(LedPanel),
+    Agitator(Agitator),
 }
 
 fn kind_of(name: &str, table: &toml::Table) -> Result<Kind, BuildError> {
@@ -81,6 +90,10 @@ fn kind_of(name: &str, table: &toml::Table) -> Result<Kind, BuildError> {
         BeamFrame::KIND => Kind::Frame(components::params(table).map_err(wrap)?),
         BiasedContact::KIND => Kind::Contact(components::params(table).map_err(wrap)?),
         ActuatorAnchors::KIND => Kind::Anchors(components::params(table).map_err(wrap)?),
+        Paddle::KIND => Kind::Paddle(components::params(table).map_err(wrap)?),
+        Stabilizer::KIND => Kind::Stabilizer(components::params(table).map_err(wrap)?),
+        LedPanel::KIND => Kind::Led(components::params(table).map_err(wrap)?),
+        Agitator::KIND => Kind::Agitator(components::params(table).map_err(wrap)?),
         other => {
             return Err(BuildError::Parameter {
                 key: format!("parts.{name}.kind"),
@@ -124,6 +137,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
     let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
     let mut anchors: Vec<(String, ActuatorAnchors)> = Vec::new();
+    let mut led = [0usize; 2];
     // The frame first: the other parts' ranges depend on it.
     kinds.sort_by_key(|(n, _)| *n != frame_name);
     for (name, kind) in &kinds {
@@ -143,6 +157,27 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                     p.validate(&ctx).map(|_| p.build(&ctx)),
                 )
             }
+            Kind::Paddle(p) => (
+                to_json(Paddle::KIND, p),
+                p.validate(&ctx).map(|_| p.build(&ctx)),
+            ),
+            Kind::Stabilizer(p) => (
+                to_json(Stabilizer::KIND, p),
+                p.validate(&ctx).map(|_| p.build(&ctx)),
+            ),
+            Kind::Led(p) => {
+                let [a, b] = p.counts();
+                led[0] += a;
+                led[1] += b;
+                (
+                    to_json(LedPanel::KIND, p),
+                    p.validate(&ctx).map(|_| p.build(&ctx)),
+                )
+            }
+            Kind::Agitator(p) => (
+                to_json(Agitator::KIND, p),
+                p.validate(&ctx).map(|_| p.build(&ctx)),
+            ),
         };
         resolved.insert(name.clone(), json);
         let part = checked.map_err(|e| components::param_error(name, e))?;
@@ -246,6 +281,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             actuators,
             precompression_mm: geometry.precompression_mm(),
             rise_mm: geometry.rise_mm(),
+            led_sites: led[0] + led[1],
+            led_arrays: led,
         },
         sheet,
         folded,
@@ -320,7 +357,7 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction) {
     let bb = sheet.bounding_box();
     let h = 3.0;
     let mut lines = vec![format!(
-        "{} - cutfold {} - {} film {} mm",
+        "{} - cutfold {} - {}, {} mm",
         design.design.name,
         env!("CARGO_PKG_VERSION"),
         design.material.film,

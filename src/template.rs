@@ -80,6 +80,31 @@ pub struct Design {
     pub joins: Vec<JoinSpec>,
 }
 
+impl Design {
+    /// The built-in reference oscillator, as a value to edit from a design
+    /// script.
+    pub fn reference() -> Design {
+        load(&Source::reference(), &[]).expect("the built-in template is valid")
+    }
+
+    /// Adds (or replaces) part `name` with a component's parameters.
+    pub fn set_part<C: crate::components::Component>(&mut self, name: &str, params: &C) {
+        let mut t = toml::Table::try_from(params).unwrap_or_default();
+        t.insert("kind".into(), toml::Value::String(C::KIND.into()));
+        self.parts.insert(name.to_string(), t);
+    }
+
+    /// Appends a join: `child` (`part.port`) on `parent` with a fold.
+    pub fn join(&mut self, parent: &str, child: &str, fold_deg: f64, offset_mm: f64) {
+        self.joins.push(JoinSpec {
+            parent: parent.into(),
+            child: child.into(),
+            fold_deg,
+            offset_mm,
+        });
+    }
+}
+
 /// Design name and description.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]

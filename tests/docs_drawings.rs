@@ -2,7 +2,8 @@
 //! checked like golden files (regenerate with CUTFOLD_BLESS=1).
 
 use cutfold::components::{
-    beam_frame::BeamFrame, biased_contact::BiasedContact, Component, Context,
+    agitator::Agitator, beam_frame::BeamFrame, biased_contact::BiasedContact, led_panel::LedPanel,
+    paddle::Paddle, stabilizer::Stabilizer, Component, Context,
 };
 use cutfold::compose::{Assembly, Part};
 use cutfold::export::{svg, Options};
@@ -31,6 +32,10 @@ fn component_drawings_are_current() {
     for (name, text) in [
         drawing("beam-frame", BeamFrame::default().build(&ctx)),
         drawing("biased-contact", BiasedContact::default().build(&ctx)),
+        drawing("paddle", Paddle::default().build(&ctx)),
+        drawing("stabilizer", Stabilizer::default().build(&ctx)),
+        drawing("led-panel", LedPanel::default().build(&ctx)),
+        drawing("agitator", Agitator::default().build(&ctx)),
     ] {
         let path = dir.join(&name);
         if bless {

@@ -50,6 +50,17 @@ pub struct BeamFrame {
     pub wall_fold_deg: f64,
     /// Number of switches: 2 for an oscillator, 1 for a single switch.
     pub switches: u32,
+    /// Length of the guide slot cut in the base under the folded beam
+    /// centre, for a paddle or agitator hanging from the beam, mm (0: none).
+    pub slot_length_mm: f64,
+    /// Width of that guide slot, mm.
+    pub slot_width_mm: f64,
+    /// Width of the notch cut into the base's top edge under the flat beam,
+    /// where a part hanging from the beam's bottom edge lies in the flat
+    /// sheet, mm (0: none).
+    pub notch_width_mm: f64,
+    /// Depth of that notch from the top edge, mm.
+    pub notch_depth_mm: f64,
 }
 
 impl Default for BeamFrame {
@@ -64,6 +75,10 @@ impl Default for BeamFrame {
             clamp_tab_mm: 6.0,
             wall_fold_deg: 90.0,
             switches: 2,
+            slot_length_mm: 0.0,
+            slot_width_mm: 1.5,
+            notch_width_mm: 0.0,
+            notch_depth_mm: 0.0,
         }
     }
 }
@@ -124,6 +139,35 @@ impl Component for BeamFrame {
                 format!("expected 1 or 2, found {}", self.switches),
             ));
         }
+        check("slot_width_mm", self.slot_width_mm, 0.5, 10.0, "mm")?;
+        check(
+            "slot_length_mm",
+            self.slot_length_mm,
+            0.0,
+            self.span_mm - 6.0,
+            "mm (0 for none; 3 mm of base left at each end)",
+        )?;
+        if self.notch_width_mm != 0.0 {
+            // The notch lies under the flat beam's centre, between wall 1
+            // and the base's right edge.
+            let cx = self.clamp_tab_mm + self.flat_length_mm / 2.0;
+            let room =
+                (cx - 2.0).min(self.clamp_tab_mm + ctx.actuator_length_mm[0] - cx - 2.0) * 2.0;
+            check(
+                "notch_width_mm",
+                self.notch_width_mm,
+                0.0,
+                room.max(0.0),
+                "mm (0 for none; clear of wall 1 and the base's right edge)",
+            )?;
+        }
+        check(
+            "notch_depth_mm",
+            self.notch_depth_mm,
+            0.0,
+            self.span_mm * 0.8,
+            "mm (at most 80 % of the span, so the base holds together)",
+        )?;
         let min_len = self.wall_width_mm / 2.0 + 6.0;
         for (i, l) in ctx.actuator_length_mm.iter().enumerate() {
             if i < self.switches as usize && *l < min_len {
@@ -150,7 +194,41 @@ impl Component for BeamFrame {
         let y1 = y0 + self.beam_width_mm;
         let l0 = self.flat_length_mm;
 
-        let base = p.face("base", Contour::rect(left, -s2, right - left, self.span_mm));
+        let base_outline = if self.notch_width_mm > 0.0 && self.notch_depth_mm > 0.0 {
+            // Under the flat beam's centre, where a hanging part lies flat.
+            let cx = c + l0 / 2.0;
+            let (n0, n1, nd) = (
+                cx - self.notch_width_mm / 2.0,
+                cx + self.notch_width_mm / 2.0,
+                s2 - self.notch_depth_mm,
+            );
+            Contour::polygon(&[
+                Point::new(left, -s2),
+                Point::new(right, -s2),
+                Point::new(right, s2),
+                Point::new(n1, s2),
+                Point::new(n1, nd),
+                Point::new(n0, nd),
+                Point::new(n0, s2),
+                Point::new(left, s2),
+            ])
+        } else {
+            Contour::rect(left, -s2, right - left, self.span_mm)
+        };
+        let base = p.face("base", base_outline);
+        if self.slot_length_mm > 0.0 {
+            // Under the folded beam centre: the beam plane is x = -c.
+            let h = self.slot_length_mm / 2.0 - self.slot_width_mm / 2.0;
+            p.holes.push((
+                "guide_slot".into(),
+                base,
+                Contour::slot(
+                    Point::new(-c, -h.max(0.0)),
+                    Point::new(-c, h.max(1e-3)),
+                    self.slot_width_mm,
+                ),
+            ));
+        }
         p.port("right", base, Point::new(right, -s2), Point::new(right, s2));
         p.port("left", base, Point::new(left, s2), Point::new(left, -s2));
         // Bottom edge either side of wall 2, for stabilizers and paddles.
@@ -187,6 +265,13 @@ impl Component for BeamFrame {
             180.0,
         );
         let beam = p.face("beam", Contour::rect(c, y0, l0, y1 - y0));
+        // The beam's bottom edge (nearest the base once folded).
+        p.port(
+            "beam_bottom",
+            beam,
+            Point::new(c, y0),
+            Point::new(c + l0, y0),
+        );
         p.fold([root, beam], Point::new(c, y0), Point::new(c, y1), -90.0);
         let far = p.face("far_tab", Contour::rect(c + l0, y0, c, y1 - y0));
         p.fold(

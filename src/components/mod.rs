@@ -6,8 +6,12 @@
 //! of the table are that component's parameters.
 
 pub mod actuator_anchors;
+pub mod agitator;
 pub mod beam_frame;
 pub mod biased_contact;
+pub mod led_panel;
+pub mod paddle;
+pub mod stabilizer;
 
 use crate::compose::Part;
 use crate::error::BuildError;
@@ -41,6 +45,10 @@ pub const KINDS: &[&str] = &[
     beam_frame::BeamFrame::KIND,
     biased_contact::BiasedContact::KIND,
     actuator_anchors::ActuatorAnchors::KIND,
+    paddle::Paddle::KIND,
+    stabilizer::Stabilizer::KIND,
+    led_panel::LedPanel::KIND,
+    agitator::Agitator::KIND,
 ];
 
 /// Reads a part's parameters from its template table (without `kind`).

@@ -111,7 +111,7 @@ pub fn drawing(built: &Built, version: Version) -> Drawing {
                 let mountain = layer == Layer::FoldMountain;
                 for (i, fold) in sheet.folds.iter().enumerate() {
                     let interior = edges.iter().any(|e| e.2 == EdgeKind::Fold(i));
-                    if !interior || (fold.angle_deg < 0.0) != mountain || fold.angle_deg == 0.0 {
+                    if !interior || (fold.angle_deg < 0.0) != mountain {
                         continue;
                     }
                     let (x1, y1) = pt(&page, fold.a);

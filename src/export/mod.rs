@@ -5,8 +5,10 @@
 //! the output frame (origin at the page's lower-left corner); the SVG writer
 //! is the one place where y is flipped.
 
+pub mod buildsheet;
 pub mod dxf;
 pub mod json;
+pub mod obj;
 pub mod png;
 pub mod svg;
 pub mod table;
@@ -158,6 +160,11 @@ pub fn render_all(built: &Built, opts: &Options) -> Result<Vec<(String, Vec<u8>)
         ),
         (format!("{stem}.json"), json::to_string(built).into_bytes()),
         (format!("{stem}.png"), png::to_bytes(built, opts)?),
+        (format!("{stem}.obj"), obj::to_string(built).into_bytes()),
+        (
+            format!("{stem}.md"),
+            buildsheet::to_string(built).into_bytes(),
+        ),
     ])
 }
 

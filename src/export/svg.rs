@@ -154,7 +154,7 @@ pub fn sheet_to_string(sheet: &Sheet, title: &str, metadata: &str, opts: &Option
                 for (i, fold) in sheet.folds.iter().enumerate() {
                     // Only folds that really are interior edges are drawn.
                     let interior = edges.iter().any(|e| e.2 == EdgeKind::Fold(i));
-                    if !interior || (fold.angle_deg < 0.0) != mountain || fold.angle_deg == 0.0 {
+                    if !interior || (fold.angle_deg < 0.0) != mountain {
                         continue;
                     }
                     let (x1, y1) = f.p(fold.a);

@@ -1,0 +1,203 @@
+//! A build sheet for people (Markdown): bill of materials, fold order,
+//! wiring and the predicted period.
+
+use super::Page;
+use crate::build::Built;
+use crate::model::amps;
+use std::collections::VecDeque;
+use std::fmt::Write;
+
+/// Extra actuator length for the two knots, mm.
+pub const KNOT_ALLOWANCE_MM: f64 = 10.0;
+
+fn folds_in_order(built: &Built) -> Vec<usize> {
+    // Breadth-first from the root face: the order in which the folded
+    // state places faces, which is a workable fold order.
+    let s = &built.sheet;
+    let mut seen = vec![false; s.faces.len()];
+    let mut used = vec![false; s.folds.len()];
+    let mut order = Vec::new();
+    if s.faces.is_empty() {
+        return order;
+    }
+    seen[0] = true;
+    let mut q = VecDeque::from([0usize]);
+    while let Some(f) = q.pop_front() {
+        for (i, fold) in s.folds.iter().enumerate() {
+            if used[i] || !fold.faces.contains(&f) {
+                continue;
+            }
+            let other = if fold.faces[0] == f {
+                fold.faces[1]
+            } else {
+                fold.faces[0]
+            };
+            if seen[other] {
+                continue;
+            }
+            used[i] = true;
+            seen[other] = true;
+            order.push(i);
+            q.push_back(other);
+        }
+    }
+    order
+}
+
+/// The build sheet's Markdown text.
+pub fn to_string(built: &Built) -> String {
+    let d = &built.design;
+    let p = &built.prediction;
+    let s = &built.sheet;
+    let page = Page::of(built);
+    let mut o = String::new();
+    let _ = writeln!(o, "# Build sheet: {}\n", d.design.name);
+    if !d.design.description.is_empty() {
+        let _ = writeln!(o, "{}\n", d.design.description);
+    }
+    let _ = writeln!(o, "## Prediction\n");
+    match p.t_osc_s {
+        Some(t) => {
+            let _ = writeln!(
+                o,
+                "- period: **{t:.3} s** at {:.3} A ({} model, {} environment)",
+                p.current_a, p.model, d.environment.preset
+            );
+        }
+        None => {
+            let _ = writeln!(o, "- **will not oscillate** at {:.3} A:", p.current_a);
+            for r in &p.reasons {
+                let _ = writeln!(o, "  - {r}");
+            }
+        }
+    }
+    if let Some([a, b]) = p.half_periods_s {
+        let _ = writeln!(
+            o,
+            "- half-periods: {a:.3} s (switch 1 pulling), {b:.3} s (switch 2)"
+        );
+    }
+    let _ = writeln!(
+        o,
+        "- current window: {} A to {} A",
+        amps(p.i_min_a),
+        amps(p.window_a.and_then(|w| w.1))
+    );
+    for w in &p.warnings {
+        let _ = writeln!(o, "- note: {w}");
+    }
+
+    let _ = writeln!(o, "\n## Bill of materials\n");
+    let _ = writeln!(o, "| item | quantity |");
+    let _ = writeln!(o, "| --- | --- |");
+    let _ = writeln!(
+        o,
+        "| {} {} mm | one sheet, at least {:.0} × {:.0} mm |",
+        d.material.film,
+        d.material.thickness_mm,
+        page.width_mm(),
+        page.height_mm()
+    );
+    for (k, a) in built.folded_report.actuators.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "| CSCP actuator (conductive yarn) {} | {:.1} mm between knots; cut {:.0} mm ({} to {}) |",
+            k + 1,
+            a.length_mm,
+            a.length_mm + KNOT_ALLOWANCE_MM,
+            a.from,
+            a.to
+        );
+    }
+    let pads = s.marks.iter().filter(|m| m.name.starts_with("pad")).count();
+    let pad_area: f64 = s
+        .marks
+        .iter()
+        .filter(|m| m.name.starts_with("pad"))
+        .map(|m| m.contour.area_mm2())
+        .sum();
+    if pads > 0 {
+        let _ = writeln!(o, "| conductive tape | {pads} pads, {pad_area:.0} mm² in all (ENGRAVE zones marked `pad`) |");
+    }
+    let terminals = s
+        .marks
+        .iter()
+        .filter(|m| m.name.starts_with("terminal"))
+        .count();
+    let _ = writeln!(
+        o,
+        "| lead wires | {} (supply + to the beam centre, and one per terminal) |",
+        terminals + 1
+    );
+    let glue = s.marks.iter().filter(|m| m.name == "glue").count();
+    if glue > 0 {
+        let _ = writeln!(
+            o,
+            "| glue or double-sided tape | {glue} zones (marked `glue`) |"
+        );
+    }
+    let r = &built.folded_report;
+    if r.led_sites > 0 {
+        let _ = writeln!(
+            o,
+            "| LEDs (3 mm) | {} ({} in array 1, {} in array 2) |",
+            r.led_sites, r.led_arrays[0], r.led_arrays[1]
+        );
+    }
+
+    let _ = writeln!(o, "\n## Fold order\n");
+    let _ = writeln!(
+        o,
+        "Cut the sheet, then fold in this order (valley: top sides come together).\n"
+    );
+    for (n, i) in folds_in_order(built).iter().enumerate() {
+        let f = &s.folds[*i];
+        let (a, b) = (&s.faces[f.faces[0]], &s.faces[f.faces[1]]);
+        let kind = if f.angle_deg > 0.0 {
+            "valley"
+        } else if f.angle_deg < 0.0 {
+            "mountain"
+        } else {
+            "crease, leave flat"
+        };
+        let _ = writeln!(
+            o,
+            "{}. {}.{} to {}.{}: {kind} {:.0}°",
+            n + 1,
+            a.part,
+            a.name,
+            b.part,
+            b.name,
+            f.angle_deg.abs()
+        );
+    }
+    let _ = writeln!(o, "\nGlue each tab on its `glue` zone. Crease each contact flap to 180° minus its bias so it springs open.");
+
+    let _ = writeln!(o, "\n## Wiring\n");
+    let _ = writeln!(
+        o,
+        "- Tie each actuator through its tie holes, taut with the beam in its starting state."
+    );
+    let _ = writeln!(
+        o,
+        "- Supply + ({:.3} A constant current) to the beam centre, where the actuators meet.",
+        p.current_a
+    );
+    let _ = writeln!(
+        o,
+        "- Each contact: conductive tape on both `pad` zones; its `terminal` zone to supply −."
+    );
+    if r.led_sites > 0 {
+        let _ = writeln!(o, "- LED panel: terminal a to contact 1, b to contact 2, V_LED to +5.1 V (its own supply).");
+        let _ = writeln!(
+            o,
+            "- Array 1 LEDs light while switch 1 is closed, array 2 while switch 2 is."
+        );
+    }
+    let _ = writeln!(
+        o,
+        "\n## Files\n\n- `{0}.svg`, `{0}.dxf`: the sheet to cut\n- `{0}.json`: the full report\n- `{0}.obj`: the folded shape\n- `{0}.png`: preview",
+        d.design.name
+    );
+    o
+}
