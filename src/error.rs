@@ -143,6 +143,9 @@ pub enum Error {
     /// Invalid design.
     #[error(transparent)]
     Build(#[from] BuildError),
+    /// The sheet cannot be made with the chosen profile.
+    #[error(transparent)]
+    Fab(#[from] crate::fab::FabError),
     /// Writing an output file failed.
     #[error("{path}: cannot write: {source}")]
     Write {

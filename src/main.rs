@@ -53,6 +53,17 @@ enum Command {
     ///
     /// Example: cutfold simulate templates/oscillator.toml --duration 60 -o out/
     Simulate(SimulateArgs),
+    /// Design-rule check: open or self-crossing contours, overlaps, folds
+    /// that cross holes or end inside the sheet, features narrower than the
+    /// profile's minimum, holes too small for the kerf, stock size. Exits
+    /// with status 1 on any error.
+    ///
+    /// Example: cutfold check templates/oscillator.toml --profile blade
+    Check(CheckArgs),
+    /// Place copies of one or more designs on stock sheets.
+    ///
+    /// Example: cutfold panel templates/oscillator.toml --copies 20 --stock 300x300 -o out/
+    Panel(PanelArgs),
 }
 
 #[derive(Args)]
@@ -133,16 +144,72 @@ struct DesignArgs {
     constants: Vec<String>,
 }
 
+#[derive(Args, Clone)]
+struct FabArgs {
+    /// Machine profile: plain (default), laser, blade, print, origami-sim,
+    /// or a profile TOML file.
+    #[arg(long, default_value = "plain")]
+    profile: String,
+    /// Stroke width of every line, mm (overrides the profile's).
+    #[arg(long)]
+    stroke_mm: Option<f64>,
+}
+
 #[derive(Args)]
 struct BuildArgs {
     #[command(flatten)]
     design: DesignArgs,
+    #[command(flatten)]
+    fab: FabArgs,
     /// Output folder (created if missing).
     #[arg(short, long, default_value = "out")]
     output: PathBuf,
-    /// Stroke width of every line, mm.
-    #[arg(long, default_value_t = 0.025)]
-    stroke_mm: f64,
+    /// Formats to write, comma-separated: svg,dxf,fold,json,png,obj,md
+    /// (default: all).
+    #[arg(long, value_delimiter = ',')]
+    format: Vec<String>,
+    /// DXF version: r2000 (default) or r12 for old cutter software.
+    #[arg(long, default_value = "r2000")]
+    dxf_version: String,
+    /// Stock sheet size WxH in mm; the design-rule check fails if the sheet
+    /// does not fit.
+    #[arg(long, value_name = "WxH")]
+    stock: Option<String>,
+}
+
+#[derive(Args)]
+struct CheckArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    #[command(flatten)]
+    fab: FabArgs,
+    /// Stock sheet size WxH in mm.
+    #[arg(long, value_name = "WxH")]
+    stock: Option<String>,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args)]
+struct PanelArgs {
+    /// Templates to place (at least one).
+    #[arg(required = true)]
+    templates: Vec<String>,
+    /// Copies of each template.
+    #[arg(long, default_value_t = 1)]
+    copies: usize,
+    /// Stock sheet size WxH in mm.
+    #[arg(long, value_name = "WxH", default_value = "300x300")]
+    stock: String,
+    /// Clearance between parts and to the stock edge, mm.
+    #[arg(long, default_value_t = 3.0)]
+    clearance_mm: f64,
+    #[command(flatten)]
+    fab: FabArgs,
+    /// Output folder.
+    #[arg(short, long, default_value = "out")]
+    output: PathBuf,
 }
 
 #[derive(Args)]
@@ -225,17 +292,93 @@ fn summary(built: &Built) -> String {
     }
 }
 
+fn profile(args: &FabArgs) -> Result<cutfold::fab::Profile, Fail> {
+    let mut p =
+        cutfold::fab::Profile::load(&args.profile).map_err(|e| Fail::input(e.to_string()))?;
+    if let Some(w) = args.stroke_mm {
+        if !(w.is_finite() && w > 0.0 && w <= 2.0) {
+            return Err(Fail::input(format!(
+                "--stroke-mm: expected a width from 0 to 2 mm, found {w}"
+            )));
+        }
+        p.stroke_mm = w;
+    }
+    Ok(p)
+}
+
+fn stock(arg: &Option<String>) -> Result<Option<(f64, f64)>, Fail> {
+    let Some(s) = arg else { return Ok(None) };
+    let bad = || Fail::input(format!("--stock {s}: expected WxH in mm, e.g. 300x300"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    let (w, h): (f64, f64) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if !(w.is_finite() && h.is_finite() && w > 0.0 && h > 0.0 && w <= 10_000.0 && h <= 10_000.0) {
+        return Err(bad());
+    }
+    Ok(Some((w, h)))
+}
+
+/// Design-rule findings: errors fail (exit 1), warnings are printed.
+fn drc_gate(
+    built: &Built,
+    p: &cutfold::fab::Profile,
+    stock_mm: Option<(f64, f64)>,
+) -> Result<Vec<cutfold::fab::drc::Finding>, Fail> {
+    use cutfold::fab::drc::Severity;
+    let mut findings = cutfold::fab::drc::check(&built.sheet, p, stock_mm);
+    if let Err(e) = cutfold::fab::plan(&built.sheet, p) {
+        findings.push(cutfold::fab::drc::Finding {
+            severity: Severity::Error,
+            rule: "kerf",
+            part: e.part.clone(),
+            at_mm: (0.0, 0.0),
+            message: e.message.clone(),
+        });
+    }
+    let errors: Vec<String> = findings
+        .iter()
+        .filter(|f| f.severity == Severity::Error)
+        .map(|f| f.to_string())
+        .collect();
+    if !errors.is_empty() {
+        return Err(Fail {
+            code: 1,
+            message: format!(
+                "{}: the design-rule check found {} error(s) for the {} profile:\n  {}",
+                built.design.design.name,
+                errors.len(),
+                p.name,
+                errors.join("\n  ")
+            ),
+        });
+    }
+    Ok(findings)
+}
+
 fn run_build(args: &BuildArgs) -> Result<(), Fail> {
-    if !(args.stroke_mm.is_finite() && args.stroke_mm > 0.0 && args.stroke_mm <= 2.0) {
-        return Err(Fail::input(format!(
-            "--stroke-mm: expected a width from 0 to 2 mm, found {}",
-            args.stroke_mm
-        )));
+    let prof = profile(&args.fab)?;
+    let stock_mm = stock(&args.stock)?;
+    let dxf_version: export::dxf::Version = args
+        .dxf_version
+        .parse()
+        .map_err(|e: String| Fail::input(format!("--dxf-version: {e}")))?;
+    for f in &args.format {
+        if !export::FORMATS.contains(&f.as_str()) {
+            return Err(Fail::input(format!(
+                "--format {f}: expected one of {}",
+                export::FORMATS.join(", ")
+            )));
+        }
     }
     let (_, built) = load(&args.design)?;
+    let findings = drc_gate(&built, &prof, stock_mm)?;
     let opts = export::Options {
-        stroke_mm: args.stroke_mm,
+        profile: prof,
         preview: false,
+        dxf_version,
+        formats: args.format.clone(),
     };
     let files = export::render_all(&built, &opts).map_err(write_fail)?;
     for (name, bytes) in &files {
@@ -247,7 +390,159 @@ fn run_build(args: &BuildArgs) -> Result<(), Fail> {
     for w in &built.prediction.warnings {
         println!("  note: {w}");
     }
+    for f in &findings {
+        println!("  {f}");
+    }
     Ok(())
+}
+
+fn run_check(args: &CheckArgs) -> Result<ExitCode, Fail> {
+    use cutfold::fab::drc::{Finding, Severity};
+    let prof = profile(&args.fab)?;
+    let stock_mm = stock(&args.stock)?;
+    let (source, frags) = sources(&args.design)?;
+    let design = template::load_with(&source, &frags, &args.design.sets)
+        .map_err(|e| Fail::input(e.to_string()))?;
+    let findings: Vec<Finding> = match build(&design) {
+        Ok(built) => {
+            let mut f = cutfold::fab::drc::check(&built.sheet, &prof, stock_mm);
+            if let Err(e) = cutfold::fab::plan(&built.sheet, &prof) {
+                f.push(Finding {
+                    severity: Severity::Error,
+                    rule: "kerf",
+                    part: e.part,
+                    at_mm: (0.0, 0.0),
+                    message: e.message,
+                });
+            }
+            f
+        }
+        Err(BuildError::Overlap { a, b, area_mm2, at }) => vec![Finding {
+            severity: Severity::Error,
+            rule: "overlap",
+            part: a.split('.').next().unwrap_or("").to_string(),
+            at_mm: at,
+            message: format!("{a} and {b} overlap by {area_mm2:.2} mm² in the flat layout"),
+        }],
+        Err(e) => return Err(build_fail(&source, &args.design.sets, e)),
+    };
+    let errors = findings
+        .iter()
+        .filter(|f| f.severity == Severity::Error)
+        .count();
+    if args.json {
+        let v = serde_json::json!({"profile": prof.name, "errors": errors, "findings": findings});
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&export::json::round(v)).unwrap_or_default()
+        );
+    } else {
+        for f in &findings {
+            println!("{f}");
+        }
+        println!(
+            "{}: {errors} error(s), {} warning(s) for the {} profile",
+            design.design.name,
+            findings.len() - errors,
+            prof.name
+        );
+    }
+    Ok(if errors > 0 {
+        ExitCode::from(1)
+    } else {
+        ExitCode::SUCCESS
+    })
+}
+
+fn run_panel(args: &PanelArgs) -> Result<ExitCode, Fail> {
+    let prof = profile(&args.fab)?;
+    let stock_mm = stock(&Some(args.stock.clone()))?.expect("given");
+    if args.copies == 0 || args.copies > 10_000 {
+        return Err(Fail::input(format!(
+            "--copies: expected 1 to 10000, found {}",
+            args.copies
+        )));
+    }
+    if !(args.clearance_mm.is_finite() && (0.0..=100.0).contains(&args.clearance_mm)) {
+        return Err(Fail::input(format!(
+            "--clearance-mm: expected 0 to 100 mm, found {}",
+            args.clearance_mm
+        )));
+    }
+    let mut sheets = Vec::new();
+    for t in &args.templates {
+        let (_, built) = load(&DesignArgs {
+            template: Some(t.clone()),
+            sets: Vec::new(),
+            constants: Vec::new(),
+        })?;
+        sheets.push(built.sheet);
+    }
+    let panel =
+        cutfold::panel::place(&sheets, args.copies, stock_mm, args.clearance_mm).map_err(|m| {
+            Fail {
+                code: 1,
+                message: m,
+            }
+        })?;
+    let page = export::Page {
+        rect: kurbo::Rect::new(0.0, 0.0, stock_mm.0, stock_mm.1),
+    };
+    let opts = export::Options {
+        profile: prof.clone(),
+        ..Default::default()
+    };
+    let mut total = cutfold::fab::JobStats::default();
+    for (k, st) in panel.stocks.iter().enumerate() {
+        let refs: Vec<&cutfold::sheet::Sheet> = st.sheets.iter().collect();
+        let plan = cutfold::fab::plan_many(&refs, &prof).map_err(|e| Fail {
+            code: 1,
+            message: e.to_string(),
+        })?;
+        let title = format!(
+            "panel {} of {} - cutfold {}",
+            k + 1,
+            panel.stocks.len(),
+            env!("CARGO_PKG_VERSION")
+        );
+        let meta = serde_json::json!({"stock": k + 1, "job": plan.stats}).to_string();
+        let svg = export::svg::render(&plan, page, &title, &meta, &opts);
+        write(
+            &args.output,
+            &format!("panel-{}.svg", k + 1),
+            svg.as_bytes(),
+        )?;
+        total.cut_length_mm += plan.stats.cut_length_mm;
+        total.travel_length_mm += plan.stats.travel_length_mm;
+        total.travel_greedy_mm += plan.stats.travel_greedy_mm;
+        total.pierces += plan.stats.pierces;
+        total.job_time_s += plan.stats.job_time_s;
+    }
+    let report = serde_json::json!({
+        "stock_mm": [stock_mm.0, stock_mm.1],
+        "stocks": panel.stocks.len(),
+        "copies": panel.placements.len(),
+        "utilisation": panel.utilisation,
+        "clearance_mm": args.clearance_mm,
+        "job": total,
+        "placements": panel.placements,
+    });
+    let text =
+        serde_json::to_string_pretty(&export::json::round(report)).unwrap_or_default() + "\n";
+    write(&args.output, "panel.json", text.as_bytes())?;
+    println!(
+        "{} copies on {} stock sheet(s) of {} × {} mm, utilisation {:.1} %, cut {:.0} mm, travel {:.0} mm, {} pierces, about {:.0} s",
+        panel.placements.len(),
+        panel.stocks.len(),
+        stock_mm.0,
+        stock_mm.1,
+        panel.utilisation * 100.0,
+        total.cut_length_mm,
+        total.travel_length_mm,
+        total.pierces,
+        total.job_time_s
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn write_fail(e: Error) -> Fail {
@@ -379,8 +674,14 @@ fn main() -> ExitCode {
                 sets: Vec::new(),
                 constants: Vec::new(),
             },
+            fab: FabArgs {
+                profile: "plain".into(),
+                stroke_mm: None,
+            },
             output: PathBuf::from("out"),
-            stroke_mm: 0.025,
+            format: Vec::new(),
+            dxf_version: "r2000".into(),
+            stock: None,
         })
         .map(|_| ExitCode::SUCCESS),
         Some(Command::Build(a)) => run_build(&a).map(|_| ExitCode::SUCCESS),
@@ -389,6 +690,8 @@ fn main() -> ExitCode {
         Some(Command::Sweep(a)) => run_sweep(&a),
         Some(Command::Solve(a)) => run_solve(&a),
         Some(Command::Simulate(a)) => run_simulate(&a),
+        Some(Command::Check(a)) => run_check(&a),
+        Some(Command::Panel(a)) => run_panel(&a),
     };
     match result {
         Ok(code) => code,
@@ -403,6 +706,10 @@ fn lib_fail(source: &Source, sets: &[String], e: Error) -> Fail {
     match e {
         Error::Input(i) => Fail::input(i.to_string()),
         Error::Build(b) => build_fail(source, sets, b),
+        Error::Fab(f) => Fail {
+            code: 1,
+            message: f.to_string(),
+        },
         w @ Error::Write { .. } => write_fail(w),
     }
 }

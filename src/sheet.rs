@@ -230,6 +230,12 @@ impl Sheet {
     /// Loops that run counter-clockwise are outlines of a connected piece;
     /// clockwise loops are openings enclosed by faces (cut as inner contours).
     pub fn boundary_loops(&self) -> Vec<Contour> {
+        self.boundary_chains().into_iter().map(|(c, _)| c).collect()
+    }
+
+    /// Like [`Sheet::boundary_loops`], with whether each chain really closed
+    /// (an open chain is a defect: edges that do not meet).
+    pub fn boundary_chains(&self) -> Vec<(Contour, bool)> {
         let edges: Vec<Segment> = self
             .classify_edges()
             .into_iter()
@@ -252,7 +258,8 @@ impl Sheet {
                 vertices: Vec::new(),
             };
             let mut i = start;
-            loop {
+            let first = edges[start].a;
+            let closed = loop {
                 used[i] = true;
                 let e = edges[i];
                 contour.vertices.push(crate::geom::Vertex {
@@ -264,13 +271,55 @@ impl Sheet {
                     .and_then(|v| v.iter().copied().find(|&j| !used[j]));
                 match next {
                     Some(j) => i = j,
-                    None => break,
+                    None => break point_key(e.b) == point_key(first),
                 }
-            }
+            };
             merge_collinear(&mut contour);
-            loops.push(contour);
+            loops.push((contour, closed));
         }
         loops
+    }
+
+    /// The sheet moved by a rigid transform (for placing copies on a panel).
+    pub fn transformed(&self, t: kurbo::Affine) -> Sheet {
+        let tc = |c: &Contour| {
+            let mut c = c.transformed(t);
+            for v in &mut c.vertices {
+                v.p = Point::new(crate::geom::snap(v.p.x), crate::geom::snap(v.p.y));
+            }
+            c
+        };
+        let tp = |p: Point| {
+            let q = t * p;
+            Point::new(crate::geom::snap(q.x), crate::geom::snap(q.y))
+        };
+        let mut s = self.clone();
+        for f in &mut s.faces {
+            f.outline = tc(&f.outline);
+        }
+        for f in &mut s.folds {
+            f.a = tp(f.a);
+            f.b = tp(f.b);
+        }
+        for h in &mut s.holes {
+            h.contour = tc(&h.contour);
+        }
+        for m in &mut s.marks {
+            m.contour = tc(&m.contour);
+        }
+        for l in &mut s.labels {
+            l.at = tp(l.at);
+        }
+        for x in &mut s.sites {
+            x.at = tp(x.at);
+        }
+        s
+    }
+
+    /// Film area of the sheet: faces less holes, mm².
+    pub fn area_mm2(&self) -> f64 {
+        self.faces.iter().map(|f| f.outline.area_mm2()).sum::<f64>()
+            - self.holes.iter().map(|h| h.contour.area_mm2()).sum::<f64>()
     }
 
     /// Index of the face with the given part and face name.

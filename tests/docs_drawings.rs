@@ -13,8 +13,8 @@ fn drawing(name: &str, part: Part) -> (String, String) {
         .build(name)
         .expect("component alone builds");
     let opts = Options {
-        stroke_mm: 0.25,
         preview: true,
+        ..Options::default()
     };
     let text = svg::sheet_to_string(&sheet, name, "{}", &opts);
     (format!("{name}.svg"), text)

@@ -8,8 +8,9 @@
 use super::{Page, DOCUMENT_ORDER};
 use crate::build::Built;
 use crate::error::Error;
-use crate::geom::{snap, Contour};
-use crate::sheet::{EdgeKind, Layer};
+use crate::fab::{FabPath, Plan};
+use crate::geom::snap;
+use crate::sheet::Layer;
 use chrono::TimeZone;
 use dxf::entities::{Entity, EntityType, Line, LwPolyline, Text};
 use dxf::enums::{AcadVersion, DrawingUnits, Units};
@@ -22,6 +23,19 @@ use kurbo::Point;
 pub enum Version {
     /// AutoCAD 2000 (AC1015): LWPOLYLINE, units in the header.
     R2000,
+    /// AutoCAD R12 (AC1009) for old cutter software: POLYLINE/VERTEX.
+    R12,
+}
+
+impl std::str::FromStr for Version {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Version, String> {
+        match s.to_ascii_lowercase().as_str() {
+            "r2000" | "2000" => Ok(Version::R2000),
+            "r12" | "12" => Ok(Version::R12),
+            _ => Err(format!("expected r2000 or r12, found {s:?}")),
+        }
+    }
 }
 
 fn entity(layer: Layer, specific: EntityType) -> Entity {
@@ -38,9 +52,9 @@ fn pt(page: &Page, p: Point) -> (f64, f64) {
     (snap(q.x), snap(q.y))
 }
 
-fn polyline(page: &Page, c: &Contour) -> LwPolyline {
+fn polyline(page: &Page, p: &FabPath) -> LwPolyline {
     let mut pl = LwPolyline::default();
-    for v in &c.vertices {
+    for v in &p.vertices {
         let (x, y) = pt(page, v.p);
         pl.vertices.push(LwPolylineVertex {
             x,
@@ -49,17 +63,20 @@ fn polyline(page: &Page, c: &Contour) -> LwPolyline {
             ..Default::default()
         });
     }
-    pl.set_is_closed(true);
+    if !p.closed {
+        if let Some(last) = pl.vertices.last_mut() {
+            last.bulge = 0.0;
+        }
+    }
+    pl.set_is_closed(p.closed);
     pl
 }
 
-/// Builds the drawing.
-pub fn drawing(built: &Built, version: Version) -> Drawing {
+/// Builds the R2000 drawing of a plan.
+pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
     let page = Page::of(built);
     let mut d = Drawing::new();
-    d.header.version = match version {
-        Version::R2000 => AcadVersion::R2000,
-    };
+    d.header.version = AcadVersion::R2000;
     d.header.default_drawing_units = Units::Millimeters;
     d.header.drawing_units = DrawingUnits::Metric;
     let fixed = chrono::Local
@@ -86,73 +103,44 @@ pub fn drawing(built: &Built, version: Version) -> Drawing {
             ..Default::default()
         });
     }
-    let sheet = &built.sheet;
-    let loops = sheet.boundary_loops();
-    let edges = sheet.classify_edges();
     for layer in DOCUMENT_ORDER {
-        match layer {
-            Layer::CutInner => {
-                for h in &sheet.holes {
-                    d.add_entity(entity(
-                        layer,
-                        EntityType::LwPolyline(polyline(&page, &h.contour)),
-                    ));
-                }
-                for c in loops.iter().filter(|c| !c.is_ccw()) {
-                    d.add_entity(entity(layer, EntityType::LwPolyline(polyline(&page, c))));
-                }
+        for it in plan.items.iter().filter(|i| i.layer == layer) {
+            let p = &it.path;
+            let straight = !p.closed && p.vertices.len() == 2 && p.vertices[0].bulge == 0.0;
+            if straight {
+                let (x1, y1) = pt(&page, p.vertices[0].p);
+                let (x2, y2) = pt(&page, p.vertices[1].p);
+                d.add_entity(entity(
+                    layer,
+                    EntityType::Line(Line::new(
+                        DxfPoint::new(x1, y1, 0.0),
+                        DxfPoint::new(x2, y2, 0.0),
+                    )),
+                ));
+            } else {
+                d.add_entity(entity(layer, EntityType::LwPolyline(polyline(&page, p))));
             }
-            Layer::CutOuter => {
-                for c in loops.iter().filter(|c| c.is_ccw()) {
-                    d.add_entity(entity(layer, EntityType::LwPolyline(polyline(&page, c))));
-                }
-            }
-            Layer::FoldMountain | Layer::FoldValley => {
-                let mountain = layer == Layer::FoldMountain;
-                for (i, fold) in sheet.folds.iter().enumerate() {
-                    let interior = edges.iter().any(|e| e.2 == EdgeKind::Fold(i));
-                    if !interior || (fold.angle_deg < 0.0) != mountain {
-                        continue;
-                    }
-                    let (x1, y1) = pt(&page, fold.a);
-                    let (x2, y2) = pt(&page, fold.b);
-                    d.add_entity(entity(
-                        layer,
-                        EntityType::Line(Line::new(
-                            DxfPoint::new(x1, y1, 0.0),
-                            DxfPoint::new(x2, y2, 0.0),
-                        )),
-                    ));
-                }
-            }
-            Layer::Engrave | Layer::Annotate => {
-                if layer == Layer::Engrave {
-                    for m in &sheet.marks {
-                        d.add_entity(entity(
-                            layer,
-                            EntityType::LwPolyline(polyline(&page, &m.contour)),
-                        ));
-                    }
-                }
-                for l in sheet.labels.iter().filter(|l| l.layer == layer) {
-                    let (x, y) = pt(&page, l.at);
-                    let t = Text {
-                        location: DxfPoint::new(x, y, 0.0),
-                        text_height: l.height_mm,
-                        value: l.text.clone(),
-                        ..Default::default()
-                    };
-                    d.add_entity(entity(layer, EntityType::Text(t)));
-                }
-            }
+        }
+        for l in plan.labels.iter().filter(|l| l.layer == layer) {
+            let (x, y) = pt(&page, l.at);
+            let t = Text {
+                location: DxfPoint::new(x, y, 0.0),
+                text_height: l.height_mm,
+                value: l.text.clone(),
+                ..Default::default()
+            };
+            d.add_entity(entity(layer, EntityType::Text(t)));
         }
     }
     d
 }
 
-/// The DXF file's bytes.
-pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
-    let d = drawing(built, version);
+/// The DXF file's bytes for a plan.
+pub fn plan_to_bytes(built: &Built, plan: &Plan, version: Version) -> Result<Vec<u8>, Error> {
+    if version == Version::R12 {
+        return Ok(r12(built, plan).into_bytes());
+    }
+    let d = drawing(built, plan);
     let mut out = Vec::new();
     d.save(&mut out).map_err(|e| Error::Write {
         path: format!("{}.dxf", built.design.design.name),
@@ -160,6 +148,155 @@ pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
     })?;
     let text = String::from_utf8_lossy(&out).to_string();
     Ok(fix_tables(&text).into_bytes())
+}
+
+/// The DXF file's bytes with the plain profile.
+pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
+    let plan = crate::fab::plan(&built.sheet, &crate::fab::Profile::default()).map_err(|e| {
+        Error::Write {
+            path: format!("{}.dxf", built.design.design.name),
+            source: std::io::Error::other(e.to_string()),
+        }
+    })?;
+    plan_to_bytes(built, &plan, version)
+}
+
+/// An R12 file written here, not with the dxf crate: its R12 writer emits
+/// R2000 subclass markers that strict readers reject and drops
+/// LWPOLYLINEs. R12 has no LWPOLYLINE, so contours are POLYLINE / VERTEX /
+/// SEQEND with bulges; no handles (`$HANDLING` 0), as R12 allows.
+pub fn r12(built: &Built, plan: &Plan) -> String {
+    let page = Page::of(built);
+    let mut o = String::new();
+    let mut pair = |code: i32, v: &str| {
+        o.push_str(&format!("{code:>3}\r\n{v}\r\n"));
+    };
+    let f = |v: f64| {
+        let s = format!("{:.6}", snap(v));
+        let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+        if s == "-0" || s.is_empty() {
+            "0.0".to_string()
+        } else if s.contains('.') {
+            s
+        } else {
+            format!("{s}.0")
+        }
+    };
+    pair(0, "SECTION");
+    pair(2, "HEADER");
+    pair(9, "$ACADVER");
+    pair(1, "AC1009");
+    pair(9, "$HANDLING");
+    pair(70, "0");
+    pair(9, "$MEASUREMENT");
+    pair(70, "1");
+    pair(9, "$EXTMIN");
+    pair(10, "0.0");
+    pair(20, "0.0");
+    pair(9, "$EXTMAX");
+    pair(10, &f(page.width_mm()));
+    pair(20, &f(page.height_mm()));
+    pair(0, "ENDSEC");
+    pair(0, "SECTION");
+    pair(2, "TABLES");
+    pair(0, "TABLE");
+    pair(2, "LTYPE");
+    pair(70, "1");
+    pair(0, "LTYPE");
+    pair(2, "CONTINUOUS");
+    pair(70, "0");
+    pair(3, "Solid line");
+    pair(72, "65");
+    pair(73, "0");
+    pair(40, "0.0");
+    pair(0, "ENDTAB");
+    pair(0, "TABLE");
+    pair(2, "LAYER");
+    pair(70, &format!("{}", DOCUMENT_ORDER.len() + 1));
+    pair(0, "LAYER");
+    pair(2, "0");
+    pair(70, "0");
+    pair(62, "7");
+    pair(6, "CONTINUOUS");
+    for layer in DOCUMENT_ORDER {
+        pair(0, "LAYER");
+        pair(2, layer.name());
+        pair(70, "0");
+        pair(62, &format!("{}", layer.aci()));
+        pair(6, "CONTINUOUS");
+    }
+    pair(0, "ENDTAB");
+    pair(0, "ENDSEC");
+    pair(0, "SECTION");
+    pair(2, "ENTITIES");
+    for layer in DOCUMENT_ORDER {
+        let aci = format!("{}", layer.aci());
+        for it in plan.items.iter().filter(|i| i.layer == layer) {
+            let p = &it.path;
+            let straight = !p.closed && p.vertices.len() == 2 && p.vertices[0].bulge == 0.0;
+            if straight {
+                let (x1, y1) = pt(&page, p.vertices[0].p);
+                let (x2, y2) = pt(&page, p.vertices[1].p);
+                pair(0, "LINE");
+                pair(8, layer.name());
+                pair(62, &aci);
+                pair(10, &f(x1));
+                pair(20, &f(y1));
+                pair(30, "0.0");
+                pair(11, &f(x2));
+                pair(21, &f(y2));
+                pair(31, "0.0");
+                continue;
+            }
+            pair(0, "POLYLINE");
+            pair(8, layer.name());
+            pair(62, &aci);
+            pair(66, "1");
+            pair(10, "0.0");
+            pair(20, "0.0");
+            pair(30, "0.0");
+            pair(70, if p.closed { "1" } else { "0" });
+            let n = p.vertices.len();
+            for (k, v) in p.vertices.iter().enumerate() {
+                let (x, y) = pt(&page, v.p);
+                pair(0, "VERTEX");
+                pair(8, layer.name());
+                pair(10, &f(x));
+                pair(20, &f(y));
+                pair(30, "0.0");
+                let bulge = if !p.closed && k + 1 == n {
+                    0.0
+                } else {
+                    snap(v.bulge)
+                };
+                if bulge != 0.0 {
+                    pair(42, &f(bulge));
+                }
+            }
+            pair(0, "SEQEND");
+            pair(8, layer.name());
+        }
+        for l in plan.labels.iter().filter(|l| l.layer == layer) {
+            let (x, y) = pt(&page, l.at);
+            pair(0, "TEXT");
+            pair(8, layer.name());
+            pair(62, &aci);
+            pair(10, &f(x));
+            pair(20, &f(y));
+            pair(30, "0.0");
+            pair(40, &f(l.height_mm));
+            // R12 text is plain ASCII.
+            let ascii: String = l
+                .text
+                .chars()
+                .map(|c| if c.is_ascii() { c } else { '?' })
+                .collect();
+            pair(1, &ascii);
+        }
+    }
+    pair(0, "ENDSEC");
+    pair(0, "EOF");
+    o
 }
 
 /// Repairs what the dxf crate (0.6) writes that strict readers fix up on

@@ -5,10 +5,33 @@
 
 use super::Page;
 use crate::build::Built;
+use crate::fab::drc::Finding;
+use crate::fab::Plan;
 use serde_json::{json, Value};
 
-/// The report as a JSON value.
+/// The report as a JSON value, with the plain profile's plan.
 pub fn report(built: &Built) -> Value {
+    let plain = crate::fab::Profile::default();
+    match crate::fab::plan(&built.sheet, &plain) {
+        Ok(plan) => {
+            let findings = crate::fab::drc::check(&built.sheet, &plain, None);
+            report_with(built, &plan, &findings)
+        }
+        Err(_) => report_with(
+            built,
+            &crate::fab::Plan {
+                items: Vec::new(),
+                labels: Vec::new(),
+                stats: Default::default(),
+            },
+            &[],
+        ),
+    }
+}
+
+/// The report for a plan (profile, job statistics) and its design-rule
+/// findings.
+pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
     let page = Page::of(built);
     let p = &built.prediction;
     let s = &built.sheet;
@@ -40,6 +63,10 @@ pub fn report(built: &Built) -> Value {
         "period": p,
         "model_inputs": built.inputs,
         "folded": built.folded_report,
+        "fabrication": {
+            "job": plan.stats,
+            "drc": findings,
+        },
         "parameters": parameters,
     });
     round(v)
@@ -52,10 +79,18 @@ pub fn to_string(built: &Built) -> String {
     s
 }
 
+/// The report for a plan and its findings, as text.
+pub fn to_string_with(built: &Built, plan: &Plan, findings: &[Finding]) -> String {
+    let mut s =
+        serde_json::to_string_pretty(&report_with(built, plan, findings)).unwrap_or_default();
+    s.push('\n');
+    s
+}
+
 /// The compact text embedded in the SVG `<metadata>`: design, tool,
 /// prediction and parameters.
-pub fn metadata_string(built: &Built) -> String {
-    let r = report(built);
+pub fn metadata_string(built: &Built, plan: &Plan) -> String {
+    let r = report_with(built, plan, &[]);
     let keep = json!({
         "design": r["design"],
         "tool": r["tool"],
@@ -66,6 +101,7 @@ pub fn metadata_string(built: &Built) -> String {
             "oscillates": r["period"]["oscillates"],
             "model": r["period"]["model"],
         },
+        "profile": plan.stats.profile,
         "parameters": r["parameters"],
     });
     serde_json::to_string(&keep).unwrap_or_default()

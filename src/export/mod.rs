@@ -7,6 +7,7 @@
 
 pub mod buildsheet;
 pub mod dxf;
+pub mod fold;
 pub mod json;
 pub mod obj;
 pub mod png;
@@ -94,18 +95,35 @@ pub fn num(v: f64) -> String {
 /// Output options shared by the exporters.
 #[derive(Clone, Debug)]
 pub struct Options {
-    /// Stroke width for every layer, mm (hairline).
-    pub stroke_mm: f64,
+    /// The machine profile (colours, stroke, kerf, fold style, speeds).
+    pub profile: crate::fab::Profile,
     /// Draw for people, not cutters: wide strokes, readable annotation
     /// colour and a legend of the layers (used by the PNG preview).
     pub preview: bool,
+    /// DXF version to write.
+    pub dxf_version: dxf::Version,
+    /// Formats to write (see [`FORMATS`]); empty for all.
+    pub formats: Vec<String>,
 }
 
 impl Default for Options {
     fn default() -> Self {
         Options {
-            stroke_mm: 0.025,
+            profile: crate::fab::Profile::default(),
             preview: false,
+            dxf_version: dxf::Version::R2000,
+            formats: Vec::new(),
+        }
+    }
+}
+
+impl Options {
+    /// Stroke width, mm: the profile's, at least 0.25 mm in previews.
+    pub fn stroke_mm(&self) -> f64 {
+        if self.preview {
+            self.profile.stroke_mm.max(0.25)
+        } else {
+            self.profile.stroke_mm
         }
     }
 }
@@ -146,26 +164,34 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     result.map_err(err)
 }
 
-/// Every output file of a build, as (file name, bytes).
+/// Output formats, in the order they are written.
+pub const FORMATS: [&str; 7] = ["svg", "dxf", "fold", "json", "png", "obj", "md"];
+
+/// Every output file of a build, as (file name, bytes): the cut plan for
+/// the profile, then each requested format (all when `formats` is empty).
+/// Design-rule errors are not checked here: see [`crate::fab::drc`].
 pub fn render_all(built: &Built, opts: &Options) -> Result<Vec<(String, Vec<u8>)>, Error> {
+    let plan = crate::fab::plan(&built.sheet, &opts.profile)?;
+    let findings = crate::fab::drc::check(&built.sheet, &opts.profile, None);
     let stem = &built.design.design.name;
-    Ok(vec![
-        (
-            format!("{stem}.svg"),
-            svg::to_string(built, opts).into_bytes(),
-        ),
-        (
-            format!("{stem}.dxf"),
-            dxf::to_bytes(built, dxf::Version::R2000)?,
-        ),
-        (format!("{stem}.json"), json::to_string(built).into_bytes()),
-        (format!("{stem}.png"), png::to_bytes(built, opts)?),
-        (format!("{stem}.obj"), obj::to_string(built).into_bytes()),
-        (
-            format!("{stem}.md"),
-            buildsheet::to_string(built).into_bytes(),
-        ),
-    ])
+    let want = |f: &str| opts.formats.is_empty() || opts.formats.iter().any(|x| x == f);
+    let mut out = Vec::new();
+    for f in FORMATS {
+        if !want(f) {
+            continue;
+        }
+        let bytes = match f {
+            "svg" => svg::with_plan(built, &plan, opts).into_bytes(),
+            "dxf" => dxf::plan_to_bytes(built, &plan, opts.dxf_version)?,
+            "fold" => fold::to_string(built)?.into_bytes(),
+            "json" => json::to_string_with(built, &plan, &findings).into_bytes(),
+            "png" => png::to_bytes(built, opts)?,
+            "obj" => obj::to_string(built).into_bytes(),
+            _ => buildsheet::to_string(built).into_bytes(),
+        };
+        out.push((format!("{stem}.{f}"), bytes));
+    }
+    Ok(out)
 }
 
 #[cfg(test)]

@@ -27,8 +27,8 @@ pub fn usvg_options() -> usvg::Options<'static> {
 /// The preview PNG's bytes.
 pub fn to_bytes(built: &Built, opts: &Options) -> Result<Vec<u8>, Error> {
     let preview = Options {
-        stroke_mm: opts.stroke_mm.max(0.25),
         preview: true,
+        ..opts.clone()
     };
     let text = super::svg::to_string(built, &preview);
     let fail = |m: String| Error::Write {

@@ -7,8 +7,8 @@
 
 use super::{num, Options, Page, DOCUMENT_ORDER};
 use crate::build::Built;
-use crate::geom::Contour;
-use crate::sheet::{EdgeKind, Layer, Sheet};
+use crate::fab::{FabPath, Plan};
+use crate::sheet::{Layer, Sheet};
 use kurbo::Point;
 use svg::node::element::{Element, Group, Path, Text, Title};
 use svg::node::Text as TextNode;
@@ -27,12 +27,19 @@ impl Flip {
     }
 }
 
-/// Path data of a closed contour, arcs as SVG arcs.
-fn contour_d(c: &Contour, f: &Flip) -> String {
+/// Path data of a tool path, arcs as SVG arcs.
+fn path_d(p: &FabPath, f: &Flip) -> String {
     let mut d = String::new();
-    let (x, y) = f.p(c.vertices[0].p);
+    let (x, y) = f.p(p.vertices[0].p);
     d.push_str(&format!("M{x} {y}"));
-    for s in c.segments() {
+    let n = p.vertices.len();
+    let segs = if p.closed { n } else { n - 1 };
+    for i in 0..segs {
+        let s = crate::geom::Segment {
+            a: p.vertices[i].p,
+            b: p.vertices[(i + 1) % n].p,
+            bulge: p.vertices[i].bulge,
+        };
         let (x, y) = f.p(s.b);
         match s.arc_center_radius() {
             None => d.push_str(&format!(" L{x} {y}")),
@@ -48,20 +55,22 @@ fn contour_d(c: &Contour, f: &Flip) -> String {
             }
         }
     }
-    d.push_str(" Z");
+    if p.closed {
+        d.push_str(" Z");
+    }
     d
 }
 
 /// Height of the preview legend strip, mm.
 pub const LEGEND_MM: f64 = 12.0;
 
-/// Colour a layer is drawn in: the laser preset, except that previews draw
+/// Colour a layer is drawn in: the profile's, except that previews draw
 /// ANNOTATE dark yellow so it reads on white.
-fn colour(layer: Layer, opts: &Options) -> &'static str {
-    if opts.preview && layer == Layer::Annotate {
-        "#9A7B00"
+fn colour(layer: Layer, opts: &Options) -> String {
+    if opts.preview && layer == Layer::Annotate && !opts.profile.colors.contains_key("ANNOTATE") {
+        "#9A7B00".into()
     } else {
-        layer.rgb()
+        opts.profile.color(layer).to_string()
     }
 }
 
@@ -73,11 +82,11 @@ fn layer_group(layer: Layer, opts: &Options) -> Group {
     if layer == Layer::Annotate || layer == Layer::Engrave {
         g.set("fill", "none")
             .set("stroke", colour(layer, opts))
-            .set("stroke-width", num(opts.stroke_mm))
+            .set("stroke-width", num(opts.stroke_mm()))
     } else {
         g.set("fill", "none")
-            .set("stroke", layer.rgb())
-            .set("stroke-width", num(opts.stroke_mm))
+            .set("stroke", colour(layer, opts))
+            .set("stroke-width", num(opts.stroke_mm()))
             .set("stroke-linecap", "round")
     }
 }
@@ -93,24 +102,49 @@ fn text(l: &crate::sheet::Label, f: &Flip, opts: &Options) -> Text {
         .set("stroke", "none")
 }
 
-/// The sheet of `built` as an SVG document.
+/// The sheet of `built` as an SVG document, made for `opts.profile`.
 pub fn to_string(built: &Built, opts: &Options) -> String {
+    match crate::fab::plan(&built.sheet, &opts.profile) {
+        Ok(plan) => with_plan(built, &plan, opts),
+        // A plan that cannot be made (a hole smaller than the kerf) is a
+        // design-rule error the command line reports before writing; draw
+        // the design as it is.
+        Err(_) => {
+            let plain = crate::fab::plan(&built.sheet, &crate::fab::Profile::default())
+                .expect("plain plans never fail");
+            with_plan(built, &plain, opts)
+        }
+    }
+}
+
+/// The sheet of `built` drawn from a cut plan.
+pub fn with_plan(built: &Built, plan: &Plan, opts: &Options) -> String {
     let title = format!(
         "{} - cutfold {}",
         built.design.design.name,
         env!("CARGO_PKG_VERSION")
     );
-    sheet_to_string(
-        &built.sheet,
+    let page = Page::of(built);
+    render(
+        plan,
+        page,
         &title,
-        &super::json::metadata_string(built),
+        &super::json::metadata_string(built, plan),
         opts,
     )
 }
 
-/// Any sheet as an SVG document, with a title and metadata text.
+/// Any sheet as an SVG document (plain profile plan), with a title and
+/// metadata text.
 pub fn sheet_to_string(sheet: &Sheet, title: &str, metadata: &str, opts: &Options) -> String {
-    let mut page = Page::of_sheet(sheet);
+    let plan = crate::fab::plan(sheet, &opts.profile).unwrap_or_else(|_| {
+        crate::fab::plan(sheet, &crate::fab::Profile::default()).expect("plain plans never fail")
+    });
+    render(&plan, Page::of_sheet(sheet), title, metadata, opts)
+}
+
+/// Draws a plan on a page.
+pub fn render(plan: &Plan, mut page: Page, title: &str, metadata: &str, opts: &Options) -> String {
     if opts.preview {
         page.rect.y0 -= LEGEND_MM;
     }
@@ -127,62 +161,23 @@ pub fn sheet_to_string(sheet: &Sheet, title: &str, metadata: &str, opts: &Option
         .set("viewBox", format!("0 0 {w} {h}"))
         .add(Title::new(title))
         .add(meta);
-    let loops = sheet.boundary_loops();
-    let edges = sheet.classify_edges();
     for layer in DOCUMENT_ORDER {
         let mut g = layer_group(layer, opts);
-        match layer {
-            Layer::CutInner => {
-                for hole in &sheet.holes {
-                    g = g.add(
-                        Path::new()
-                            .set("id", format!("{}-{}", hole.part, hole.name))
-                            .set("d", contour_d(&hole.contour, &f)),
-                    );
-                }
-                for c in loops.iter().filter(|c| !c.is_ccw()) {
-                    g = g.add(Path::new().set("d", contour_d(c, &f)));
+        for it in plan.items.iter().filter(|i| i.layer == layer) {
+            let mut path = Path::new().set("d", path_d(&it.path, &f));
+            if let Some(a) = it.fold_deg {
+                path = path.set("data-fold-deg", num(a));
+                if opts.profile.fold_opacity {
+                    path = path.set("stroke-opacity", num((a.abs() / 180.0).clamp(0.0, 1.0)));
                 }
             }
-            Layer::CutOuter => {
-                for c in loops.iter().filter(|c| c.is_ccw()) {
-                    g = g.add(Path::new().set("d", contour_d(c, &f)));
-                }
+            if it.what.starts_with("hole:") || it.what.starts_with("mark:") {
+                path = path.set("class", it.what.split(':').nth(1).unwrap_or("").to_string());
             }
-            Layer::FoldMountain | Layer::FoldValley => {
-                let mountain = layer == Layer::FoldMountain;
-                for (i, fold) in sheet.folds.iter().enumerate() {
-                    // Only folds that really are interior edges are drawn.
-                    let interior = edges.iter().any(|e| e.2 == EdgeKind::Fold(i));
-                    if !interior || (fold.angle_deg < 0.0) != mountain {
-                        continue;
-                    }
-                    let (x1, y1) = f.p(fold.a);
-                    let (x2, y2) = f.p(fold.b);
-                    g = g.add(
-                        Path::new()
-                            .set("d", format!("M{x1} {y1} L{x2} {y2}"))
-                            .set("data-fold-deg", num(fold.angle_deg)),
-                    );
-                }
-            }
-            Layer::Engrave => {
-                for m in &sheet.marks {
-                    g = g.add(
-                        Path::new()
-                            .set("class", m.name.clone())
-                            .set("d", contour_d(&m.contour, &f)),
-                    );
-                }
-                for l in sheet.labels.iter().filter(|l| l.layer == Layer::Engrave) {
-                    g = g.add(text(l, &f, opts));
-                }
-            }
-            Layer::Annotate => {
-                for l in sheet.labels.iter().filter(|l| l.layer == Layer::Annotate) {
-                    g = g.add(text(l, &f, opts));
-                }
-            }
+            g = g.add(path);
+        }
+        for l in plan.labels.iter().filter(|l| l.layer == layer) {
+            g = g.add(text(l, &f, opts));
         }
         doc = doc.add(g);
     }

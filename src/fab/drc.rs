@@ -1,0 +1,342 @@
+//! Design-rule check: what would make a sheet fail on the cutter or in the
+//! hand. Each finding names the component and a location in mm; errors
+//! stop a build, warnings go in the report.
+
+use super::Profile;
+use crate::geom::{point_segment_distance, Contour};
+use crate::sheet::{EdgeKind, Sheet};
+use kurbo::Point;
+use serde::Serialize;
+
+/// How bad a finding is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    /// The sheet cannot be made as drawn.
+    Error,
+    /// It can, but check this.
+    Warning,
+}
+
+/// One finding.
+#[derive(Clone, Debug, Serialize)]
+pub struct Finding {
+    /// Error or warning.
+    pub severity: Severity,
+    /// Rule name: `open-contour`, `self-intersection`, `overlap`,
+    /// `fold-crosses-hole`, `fold-end`, `narrow-feature`, `thin-bridge`,
+    /// `kerf`, `stock`.
+    pub rule: &'static str,
+    /// Component (part instance) it concerns.
+    pub part: String,
+    /// Where, in sheet mm.
+    pub at_mm: (f64, f64),
+    /// What is wrong, with numbers.
+    pub message: String,
+}
+
+impl std::fmt::Display for Finding {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let sev = match self.severity {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        };
+        write!(
+            f,
+            "{sev} [{}] {} at ({:.2}, {:.2}) mm: {}",
+            self.rule, self.part, self.at_mm.0, self.at_mm.1, self.message
+        )
+    }
+}
+
+fn seg_intersect(a: Point, b: Point, c: Point, d: Point) -> Option<Point> {
+    let r = b - a;
+    let s = d - c;
+    let den = r.cross(s);
+    if den.abs() < 1e-12 {
+        return None;
+    }
+    let t = (c - a).cross(s) / den;
+    let u = (c - a).cross(r) / den;
+    let eps = 1e-9;
+    (t > eps && t < 1.0 - eps && u > eps && u < 1.0 - eps).then(|| a + r * t)
+}
+
+fn self_intersection(c: &Contour) -> Option<Point> {
+    let pts = c.flatten(0.01);
+    let n = pts.len();
+    for i in 0..n {
+        let (a, b) = (pts[i], pts[(i + 1) % n]);
+        for j in i + 2..n {
+            if i == 0 && j == n - 1 {
+                continue;
+            }
+            if let Some(p) = seg_intersect(a, b, pts[j], pts[(j + 1) % n]) {
+                return Some(p);
+            }
+        }
+    }
+    None
+}
+
+/// The narrowest feature of a contour (a slit, a neck, a thin slot) and
+/// where: the smallest distance between a vertex and a segment whose path
+/// along the contour is much longer than that distance (three times, plus
+/// a millimetre), so neighbouring points of a flattened arc do not count.
+fn narrowest(c: &Contour) -> Option<(f64, Point)> {
+    let pts = c.flatten(0.01);
+    let n = pts.len();
+    if n < 3 {
+        return None;
+    }
+    let mut s = vec![0.0; n + 1];
+    for i in 0..n {
+        s[i + 1] = s[i] + pts[i].distance(pts[(i + 1) % n]);
+    }
+    let total = s[n];
+    let mut best: Option<(f64, Point)> = None;
+    for (i, &p) in pts.iter().enumerate() {
+        for j in 0..n {
+            let (a, b) = (pts[j], pts[(j + 1) % n]);
+            let ab = b - a;
+            let len2 = ab.hypot2();
+            if len2 == 0.0 {
+                continue;
+            }
+            let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
+            let q = a + ab * t;
+            let d = p.distance(q);
+            let along = (s[j] + t * len2.sqrt() - s[i]).abs();
+            let path = along.min(total - along);
+            if path > 3.0 * d + 1.0 && best.is_none_or(|bst| d < bst.0) {
+                best = Some((d, p));
+            }
+        }
+    }
+    best
+}
+
+/// Minimum width of a hole (diameter of a circle, width of a slot), mm.
+fn hole_width(c: &Contour) -> f64 {
+    let segs: Vec<_> = c.segments().collect();
+    // Circles and slots: twice the smallest arc radius.
+    let arc_min = segs
+        .iter()
+        .filter_map(|s| s.arc_center_radius().map(|(_, r)| 2.0 * r))
+        .fold(f64::INFINITY, f64::min);
+    if arc_min.is_finite() && segs.iter().all(|s| !s.is_line() || s.length_mm() > 0.0) {
+        return arc_min.min(narrowest(c).map_or(f64::INFINITY, |n| n.0));
+    }
+    narrowest(c).map_or(0.0, |n| n.0)
+}
+
+/// Runs every rule on a sheet for a profile; `stock_mm` is the stock sheet
+/// size when known.
+pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> Vec<Finding> {
+    let mut out = Vec::new();
+    let root = sheet
+        .faces
+        .first()
+        .map(|f| f.part.clone())
+        .unwrap_or_default();
+    let pt = |p: Point| (p.x, p.y);
+    for (c, closed) in sheet.boundary_chains() {
+        let at = c.vertices.first().map_or(Point::ZERO, |v| v.p);
+        if !closed {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "open-contour",
+                part: root.clone(),
+                at_mm: pt(at),
+                message: "a cut contour does not close: its edges do not meet".into(),
+            });
+            continue;
+        }
+        if let Some(p) = self_intersection(&c) {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "self-intersection",
+                part: root.clone(),
+                at_mm: pt(p),
+                message: "a cut contour crosses itself".into(),
+            });
+        }
+        if let Some((w, p)) = narrowest(&c) {
+            if w < profile.min_feature_mm {
+                let part = nearest_part(sheet, p);
+                out.push(Finding {
+                    severity: Severity::Error,
+                    rule: "narrow-feature",
+                    part,
+                    at_mm: pt(p),
+                    message: format!(
+                        "a feature of the outline is {w:.3} mm across, narrower than the {} profile's minimum {} mm",
+                        profile.name, profile.min_feature_mm
+                    ),
+                });
+            }
+        }
+    }
+    if let Err(e) = crate::compose::check_overlaps(&sheet.faces) {
+        if let crate::error::BuildError::Overlap { a, at, .. } = &e {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "overlap",
+                part: a.split('.').next().unwrap_or("").to_string(),
+                at_mm: *at,
+                message: e.to_string(),
+            });
+        }
+    }
+    for h in &sheet.holes {
+        let at = h.contour.bounding_box().center();
+        if let Some(p) = self_intersection(&h.contour) {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "self-intersection",
+                part: h.part.clone(),
+                at_mm: pt(p),
+                message: format!("hole `{}` crosses itself", h.name),
+            });
+        }
+        let w = hole_width(&h.contour);
+        if w < profile.min_feature_mm {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "narrow-feature",
+                part: h.part.clone(),
+                at_mm: pt(at),
+                message: format!(
+                    "hole `{}` is {w:.3} mm across, narrower than the {} profile's minimum {} mm",
+                    h.name, profile.name, profile.min_feature_mm
+                ),
+            });
+        } else if w <= profile.kerf_mm {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "kerf",
+                part: h.part.clone(),
+                at_mm: pt(at),
+                message: format!(
+                    "hole `{}` is {w:.3} mm across, too small for a kerf of {} mm",
+                    h.name, profile.kerf_mm
+                ),
+            });
+        }
+        // Material between the hole and its face's edge.
+        let face = &sheet.faces[h.face];
+        let bridge = min_distance(&h.contour, &face.outline);
+        let inside = face.outline.contains(at);
+        if !inside {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "hole-outside-face",
+                part: h.part.clone(),
+                at_mm: pt(at),
+                message: format!("hole `{}` is not inside face {}", h.name, face.name),
+            });
+        } else if bridge < profile.min_feature_mm {
+            out.push(Finding {
+                severity: Severity::Warning,
+                rule: "thin-bridge",
+                part: h.part.clone(),
+                at_mm: pt(at),
+                message: format!(
+                    "only {bridge:.3} mm of film between hole `{}` and the edge of {}",
+                    h.name, face.name
+                ),
+            });
+        }
+    }
+    let edges = sheet.classify_edges();
+    let boundary_pts: Vec<(Point, Point)> = edges
+        .iter()
+        .filter(|e| e.2 == EdgeKind::Boundary)
+        .map(|e| (e.1.a, e.1.b))
+        .collect();
+    for (i, f) in sheet.folds.iter().enumerate() {
+        for h in &sheet.holes {
+            let pts = h.contour.flatten(0.01);
+            let crosses = (0..pts.len())
+                .any(|k| seg_intersect(f.a, f.b, pts[k], pts[(k + 1) % pts.len()]).is_some())
+                || h.contour.contains(f.a.midpoint(f.b));
+            if crosses {
+                out.push(Finding {
+                    severity: Severity::Error,
+                    rule: "fold-crosses-hole",
+                    part: f.part.clone(),
+                    at_mm: pt(f.a.midpoint(f.b)),
+                    message: format!(
+                        "fold {i} ({:.0}°) crosses hole `{}` of {}",
+                        f.angle_deg, h.name, h.part
+                    ),
+                });
+            }
+        }
+        for end in [f.a, f.b] {
+            let on_boundary = boundary_pts
+                .iter()
+                .any(|(a, b)| point_segment_distance(end, *a, *b) < 1e-6);
+            let on_fold = sheet
+                .folds
+                .iter()
+                .enumerate()
+                .any(|(j, g)| j != i && point_segment_distance(end, g.a, g.b) < 1e-6);
+            if !on_boundary && !on_fold {
+                out.push(Finding {
+                    severity: Severity::Error,
+                    rule: "fold-end",
+                    part: f.part.clone(),
+                    at_mm: pt(end),
+                    message: format!(
+                        "fold {i} ends inside the sheet, not on its edge or another fold"
+                    ),
+                });
+            }
+        }
+    }
+    if let Some((w, h)) = stock_mm {
+        let bb = sheet.bounding_box();
+        let fits = |a: f64, b: f64| a <= w + 1e-9 && b <= h + 1e-9;
+        if !fits(bb.width(), bb.height()) && !fits(bb.height(), bb.width()) {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "stock",
+                part: root.clone(),
+                at_mm: (bb.x1, bb.y1),
+                message: format!(
+                    "the sheet is {:.1} × {:.1} mm; it does not fit the {w} × {h} mm stock",
+                    bb.width(),
+                    bb.height()
+                ),
+            });
+        }
+    }
+    out
+}
+
+fn min_distance(a: &Contour, b: &Contour) -> f64 {
+    let pa = a.flatten(0.01);
+    let pb = b.flatten(0.01);
+    let mut best = f64::INFINITY;
+    for p in &pa {
+        for k in 0..pb.len() {
+            best = best.min(point_segment_distance(*p, pb[k], pb[(k + 1) % pb.len()]));
+        }
+    }
+    best
+}
+
+fn nearest_part(sheet: &Sheet, p: Point) -> String {
+    let mut best = (f64::INFINITY, String::new());
+    for f in &sheet.faces {
+        let pts = f.outline.flatten(0.05);
+        for k in 0..pts.len() {
+            let d = point_segment_distance(p, pts[k], pts[(k + 1) % pts.len()]);
+            if d < best.0 {
+                best = (d, f.part.clone());
+            }
+        }
+    }
+    best.1
+}
