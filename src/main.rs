@@ -328,14 +328,15 @@ fn drc_gate(
 ) -> Result<Vec<cutfold::fab::drc::Finding>, Fail> {
     use cutfold::fab::drc::Severity;
     let mut findings = cutfold::fab::drc::check(&built.sheet, p, stock_mm);
-    if let Err(e) = cutfold::fab::plan(&built.sheet, p) {
-        findings.push(cutfold::fab::drc::Finding {
+    match cutfold::fab::plan(&built.sheet, p) {
+        Ok(plan) => findings.extend(cutfold::fab::drc::check_plan(&plan, p)),
+        Err(e) => findings.push(cutfold::fab::drc::Finding {
             severity: Severity::Error,
             rule: "kerf",
             part: e.part.clone(),
             at_mm: (0.0, 0.0),
             message: e.message.clone(),
-        });
+        }),
     }
     let errors: Vec<String> = findings
         .iter()
@@ -406,14 +407,15 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, Fail> {
     let findings: Vec<Finding> = match build(&design) {
         Ok(built) => {
             let mut f = cutfold::fab::drc::check(&built.sheet, &prof, stock_mm);
-            if let Err(e) = cutfold::fab::plan(&built.sheet, &prof) {
-                f.push(Finding {
+            match cutfold::fab::plan(&built.sheet, &prof) {
+                Ok(plan) => f.extend(cutfold::fab::drc::check_plan(&plan, &prof)),
+                Err(e) => f.push(Finding {
                     severity: Severity::Error,
                     rule: "kerf",
                     part: e.part,
                     at_mm: (0.0, 0.0),
                     message: e.message,
-                });
+                }),
             }
             f
         }

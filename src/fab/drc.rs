@@ -315,6 +315,32 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
     out
 }
 
+/// Checks a cut plan: every cut contour that should close does (holding
+/// tabs and perforations are open on purpose).
+pub fn check_plan(plan: &super::Plan, profile: &Profile) -> Vec<Finding> {
+    let mut out = Vec::new();
+    for it in &plan.items {
+        let must_close = it.what == "opening"
+            || it.what.starts_with("hole:")
+            || (it.what == "outline" && profile.tabs == 0);
+        if must_close && !it.path.closed && it.path.start().distance(it.path.end()) > 1e-6 {
+            let p = it.path.start();
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: "open-contour",
+                part: it.part.clone(),
+                at_mm: (p.x, p.y),
+                message: format!(
+                    "the {} does not close: its ends are {:.3} mm apart",
+                    it.what,
+                    it.path.start().distance(it.path.end())
+                ),
+            });
+        }
+    }
+    out
+}
+
 fn min_distance(a: &Contour, b: &Contour) -> f64 {
     let pa = a.flatten(0.01);
     let pb = b.flatten(0.01);
