@@ -478,7 +478,8 @@ fn every_profile_and_format_reads_back() {
 #[test]
 fn twenty_oscillators_on_300_mm_stock_do_not_overlap() {
     let b = common::reference(&[]);
-    let panel = cutfold::panel::place(std::slice::from_ref(&b.sheet), 20, (300.0, 300.0), 3.0).unwrap();
+    let panel =
+        cutfold::panel::place(std::slice::from_ref(&b.sheet), 20, (300.0, 300.0), 3.0).unwrap();
     assert_eq!(panel.placements.len(), 20);
     assert!(
         panel.utilisation > 0.2 && panel.utilisation < 1.0,
@@ -508,4 +509,32 @@ fn twenty_oscillators_on_300_mm_stock_do_not_overlap() {
     // A part larger than the stock says so.
     let e = cutfold::panel::place(&[b.sheet], 1, (100.0, 100.0), 3.0).unwrap_err();
     assert!(e.contains("does not fit"), "{e}");
+}
+
+#[test]
+fn holding_tabs_leave_bridges_in_the_outline() {
+    let b = common::reference(&[]);
+    let p = Profile {
+        tabs: 3,
+        tab_mm: 0.5,
+        ..Profile::default()
+    };
+    let plan = fab::plan(&b.sheet, &p).unwrap();
+    let pieces: Vec<&fab::Item> = plan
+        .items
+        .iter()
+        .filter(|i| i.layer == Layer::CutOuter)
+        .collect();
+    assert_eq!(pieces.len(), 3);
+    assert!(pieces.iter().all(|i| !i.path.closed));
+    let plain = fab::plan(&b.sheet, &Profile::default()).unwrap();
+    let full: f64 = plain
+        .items
+        .iter()
+        .filter(|i| i.layer == Layer::CutOuter)
+        .map(|i| i.path.length_mm())
+        .sum();
+    let cut: f64 = pieces.iter().map(|i| i.path.length_mm()).sum();
+    assert!((full - cut - 1.5).abs() < 1e-6, "{full} - {cut}");
+    assert!(drc::check_plan(&plan, &p).is_empty());
 }

@@ -212,35 +212,100 @@ fn dxf_passes_ezdxf_audit_when_available() {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
+    let laser = cutfold::fab::Profile::built_in("laser").unwrap();
+    let mut files = Vec::new();
     for t in common::templates() {
         let built = common::template(&t, &[]);
-        let path = dir.path().join(format!("{}.dxf", built.design.design.name));
-        std::fs::write(
-            &path,
-            export::dxf::to_bytes(&built, Version::R2000).unwrap(),
-        )
-        .unwrap();
+        let name = &built.design.design.name;
+        let plan = cutfold::fab::plan(&built.sheet, &laser).unwrap();
+        for (suffix, bytes) in [
+            (
+                "r2000",
+                export::dxf::to_bytes(&built, Version::R2000).unwrap(),
+            ),
+            ("r12", export::dxf::to_bytes(&built, Version::R12).unwrap()),
+            (
+                "laser",
+                export::dxf::plan_to_bytes(&built, &plan, Version::R2000).unwrap(),
+            ),
+        ] {
+            let path = dir.path().join(format!("{name}-{suffix}.dxf"));
+            std::fs::write(&path, bytes).unwrap();
+            files.push((t.clone(), path, suffix));
+        }
+    }
+    for (t, path, suffix) in files {
         let script = r#"
 import sys, ezdxf
 doc = ezdxf.readfile(sys.argv[1])
 a = doc.audit()
 bad = [(e.code, e.message) for e in a.errors] + [(f.code, f.message) for f in a.fixes]
-assert doc.header["$INSUNITS"] == 4, doc.header["$INSUNITS"]
-assert doc.dxfversion == "AC1015", doc.dxfversion
+if sys.argv[2] == "r12":
+    assert doc.dxfversion == "AC1009", doc.dxfversion
+else:
+    assert doc.header["$INSUNITS"] == 4, doc.header["$INSUNITS"]
+    assert doc.dxfversion == "AC1015", doc.dxfversion
 for e in doc.modelspace():
     if e.dxf.layer.startswith("CUT_"):
-        assert e.dxftype() == "LWPOLYLINE" and e.closed, (e.dxftype(), e.dxf.layer)
+        kind = "POLYLINE" if sys.argv[2] == "r12" else "LWPOLYLINE"
+        assert e.dxftype() == kind and e.is_closed, (e.dxftype(), e.dxf.layer)
 if bad:
     print(bad); sys.exit(1)
 "#;
         let out = std::process::Command::new("python3")
-            .args(["-c", script, path.to_str().unwrap()])
+            .args(["-c", script, path.to_str().unwrap(), suffix])
             .output()
             .unwrap();
         assert!(
             out.status.success(),
             "{t}: ezdxf audit: {}{}",
             String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+}
+
+#[test]
+fn svg_reads_back_at_true_scale_in_a_second_parser_when_available() {
+    let required = std::env::var_os("CUTFOLD_REQUIRE_EZDXF").is_some();
+    let have = std::process::Command::new("python3")
+        .args(["-c", "import svgelements"])
+        .status()
+        .is_ok_and(|s| s.success());
+    if !have {
+        assert!(!required, "CI installs svgelements; it is missing");
+        eprintln!("svgelements not installed: second SVG parser skipped (CI installs it)");
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for t in common::templates() {
+        let built = common::template(&t, &[]);
+        let path = dir.path().join("s.svg");
+        std::fs::write(&path, export::svg::to_string(&built, &Options::default())).unwrap();
+        let page = export::Page::of(&built);
+        let bb = built.sheet.bounding_box();
+        let script = r#"
+import sys, svgelements as se
+px = 96 / 25.4
+svg = se.SVG.parse(sys.argv[1])
+w, h, bw, bh = map(float, sys.argv[2:6])
+assert abs(svg.width / px - w) < 0.01 and abs(svg.height / px - h) < 0.01, (svg.width / px, svg.height / px)
+outer = [e for e in svg.elements() if isinstance(e, se.Group) and e.id == "CUT_OUTER"][0]
+x0, y0, x1, y1 = outer.bbox()
+assert abs((x1 - x0) / px - bw) < 0.05 and abs((y1 - y0) / px - bh) < 0.05, ((x1 - x0) / px, (y1 - y0) / px)
+"#;
+        let args =
+            [page.width_mm(), page.height_mm(), bb.width(), bb.height()].map(|v| v.to_string());
+        let out = std::process::Command::new("python3")
+            .arg("-c")
+            .arg(script)
+            .arg(&path)
+            .args(&args)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{t}: {}",
             String::from_utf8_lossy(&out.stderr)
         );
     }
