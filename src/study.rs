@@ -127,17 +127,7 @@ impl Study {
                         return self.rebuild(values, full);
                     }
                 }
-                template::check(&d).map_err(|(key, message)| {
-                    Error::Input(InputError::Value {
-                        at: crate::error::Location {
-                            file: "--vary".into(),
-                            line: None,
-                            column: None,
-                        },
-                        key,
-                        message,
-                    })
-                })?;
+                template::check(&d).map_err(vary_error)?;
                 let mut derived = self.derived();
                 derived.actuator_length_mm = [
                     d.actuator.length_mm,
@@ -283,18 +273,21 @@ impl Solution {
     }
 }
 
-fn check_value(key: &str, v: f64) -> Result<(), Error> {
-    template::check_range(key, v, 0.0, 20.0, "A").map_err(|(key, message)| {
-        Error::Input(InputError::Value {
-            at: crate::error::Location {
-                file: "--vary".into(),
-                line: None,
-                column: None,
-            },
-            key,
-            message,
-        })
+/// A value a sweep or solve set that is out of range.
+fn vary_error((key, message): (String, String)) -> Error {
+    Error::Input(InputError::Value {
+        at: crate::error::Location {
+            file: "--vary".into(),
+            line: None,
+            column: None,
+        },
+        key,
+        message,
     })
+}
+
+fn check_value(key: &str, v: f64) -> Result<(), Error> {
+    template::check_range(key, v, 0.0, 20.0, "A").map_err(vary_error)
 }
 
 /// A range to sweep: `KEY=FROM:TO:STEP`.

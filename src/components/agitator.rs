@@ -82,13 +82,7 @@ impl Component for Agitator {
     fn build(&self, _ctx: &Context) -> Part {
         let mut p = Part::default();
         let (cw, cl) = (self.connector_width_mm, self.connector_mm);
-        let conn = p.face("connector", Contour::rect(-cw / 2.0, -cl, cw, cl));
-        p.port(
-            "hinge",
-            conn,
-            Point::new(cw / 2.0, 0.0),
-            Point::new(-cw / 2.0, 0.0),
-        );
+        let conn = super::hinge_face(&mut p, "connector", cw, cl);
         let (bw, bl) = (self.blade_width_mm, self.blade_length_mm);
         let blade = p.face("blade", Contour::rect(-bw / 2.0, -cl - bl, bw, bl));
         p.fold(

@@ -139,13 +139,7 @@ impl Component for LedPanel {
     fn build(&self, _ctx: &Context) -> Part {
         let mut p = Part::default();
         let (w, h) = self.size_mm();
-        let panel = p.face("panel", Contour::rect(-w / 2.0, -h, w, h));
-        p.port(
-            "hinge",
-            panel,
-            Point::new(w / 2.0, 0.0),
-            Point::new(-w / 2.0, 0.0),
-        );
+        let panel = super::hinge_face(&mut p, "panel", w, h);
         let x0 = -w / 2.0 + self.margin_mm + self.pitch_mm / 2.0;
         let y0 = -self.margin_mm - self.pitch_mm / 2.0;
         let r = self.leg_hole_mm / 2.0;

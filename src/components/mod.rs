@@ -69,7 +69,29 @@ pub fn param_error(part: &str, (key, message): (String, String)) -> BuildError {
     }
 }
 
+/// A fold angle parameter: -180 to 180 degrees.
+pub fn check_angle(key: &str, v: f64) -> Result<(), (String, String)> {
+    check(key, v, -180.0, 180.0, "degrees")
+}
+
 /// `lo <= v <= hi` for a component parameter.
 pub fn check(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), (String, String)> {
     crate::template::check_range(key, v, lo, hi, unit)
+}
+
+/// Adds a `width_mm` × `length_mm` face hanging below y = 0 with the
+/// `hinge` port along its top edge: the way parts that join an edge of
+/// another part begin. Returns the face index.
+pub fn hinge_face(p: &mut Part, name: &str, width_mm: f64, length_mm: f64) -> usize {
+    let f = p.face(
+        name,
+        crate::geom::Contour::rect(-width_mm / 2.0, -length_mm, width_mm, length_mm),
+    );
+    p.port(
+        "hinge",
+        f,
+        kurbo::Point::new(width_mm / 2.0, 0.0),
+        kurbo::Point::new(-width_mm / 2.0, 0.0),
+    );
+    f
 }

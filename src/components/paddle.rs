@@ -101,34 +101,16 @@ impl Component for Paddle {
         )?;
         check("blade_length_mm", self.blade_length_mm, 3.0, 100.0, "mm")?;
         check("foot_length_mm", self.foot_length_mm, 0.0, 100.0, "mm")?;
-        check(
-            "foot_fold_deg",
-            self.foot_fold_deg,
-            -180.0,
-            180.0,
-            "degrees",
-        )?;
+        super::check_angle("foot_fold_deg", self.foot_fold_deg)?;
         check("fence_mm", self.fence_mm, 0.0, 20.0, "mm")?;
-        check(
-            "fence_fold_deg",
-            self.fence_fold_deg,
-            -180.0,
-            180.0,
-            "degrees",
-        )?;
+        super::check_angle("fence_fold_deg", self.fence_fold_deg)?;
         Ok(())
     }
 
     fn build(&self, _ctx: &Context) -> Part {
         let mut p = Part::default();
         let (cw, cs) = (self.connector_width_mm, self.connector_segment_mm);
-        let c1 = p.face("connector_1", Contour::rect(-cw / 2.0, -cs, cw, cs));
-        p.port(
-            "hinge",
-            c1,
-            Point::new(cw / 2.0, 0.0),
-            Point::new(-cw / 2.0, 0.0),
-        );
+        let c1 = super::hinge_face(&mut p, "connector_1", cw, cs);
         let c2 = p.face("connector_2", Contour::rect(-cw / 2.0, -2.0 * cs, cw, cs));
         p.fold(
             [c1, c2],

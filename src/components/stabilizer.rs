@@ -48,26 +48,14 @@ impl Component for Stabilizer {
         check("width_mm", self.width_mm, 4.0, 200.0, "mm")?;
         check("fin_mm", self.fin_mm, 2.0, 100.0, "mm")?;
         check("bumper_mm", self.bumper_mm, 0.0, 100.0, "mm")?;
-        check(
-            "bumper_fold_deg",
-            self.bumper_fold_deg,
-            -180.0,
-            180.0,
-            "degrees",
-        )?;
+        super::check_angle("bumper_fold_deg", self.bumper_fold_deg)?;
         Ok(())
     }
 
     fn build(&self, _ctx: &Context) -> Part {
         let mut p = Part::default();
         let w = self.width_mm;
-        let fin = p.face("fin", Contour::rect(-w / 2.0, -self.fin_mm, w, self.fin_mm));
-        p.port(
-            "hinge",
-            fin,
-            Point::new(w / 2.0, 0.0),
-            Point::new(-w / 2.0, 0.0),
-        );
+        let fin = super::hinge_face(&mut p, "fin", w, self.fin_mm);
         if self.bumper_mm > 0.0 {
             let y = -self.fin_mm;
             let b = p.face(

@@ -106,8 +106,7 @@ pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
     for layer in DOCUMENT_ORDER {
         for it in plan.items.iter().filter(|i| i.layer == layer) {
             let p = &it.path;
-            let straight = !p.closed && p.vertices.len() == 2 && p.vertices[0].bulge == 0.0;
-            if straight {
+            if p.is_straight_line() {
                 let (x1, y1) = pt(&page, p.vertices[0].p);
                 let (x2, y2) = pt(&page, p.vertices[1].p);
                 d.add_entity(entity(
@@ -233,8 +232,7 @@ pub fn r12(built: &Built, plan: &Plan) -> String {
         let aci = format!("{}", layer.aci());
         for it in plan.items.iter().filter(|i| i.layer == layer) {
             let p = &it.path;
-            let straight = !p.closed && p.vertices.len() == 2 && p.vertices[0].bulge == 0.0;
-            if straight {
+            if p.is_straight_line() {
                 let (x1, y1) = pt(&page, p.vertices[0].p);
                 let (x2, y2) = pt(&page, p.vertices[1].p);
                 pair(0, "LINE");

@@ -25,11 +25,13 @@ pub enum OffsetError {
     Vanished,
 }
 
-fn tangent_start(s: &Segment) -> Vec2 {
+/// Unit tangent of a segment at its end point `at` (the start or the end),
+/// in the direction of travel.
+fn tangent_at(s: &Segment, at: Point) -> Vec2 {
     match s.arc_center_radius() {
         None => (s.b - s.a).normalize(),
         Some((c, _)) => {
-            let r = s.a - c;
+            let r = at - c;
             let t = Vec2::new(-r.y, r.x).normalize();
             if s.bulge > 0.0 {
                 t
@@ -40,19 +42,12 @@ fn tangent_start(s: &Segment) -> Vec2 {
     }
 }
 
+fn tangent_start(s: &Segment) -> Vec2 {
+    tangent_at(s, s.a)
+}
+
 fn tangent_end(s: &Segment) -> Vec2 {
-    match s.arc_center_radius() {
-        None => (s.b - s.a).normalize(),
-        Some((c, _)) => {
-            let r = s.b - c;
-            let t = Vec2::new(-r.y, r.x).normalize();
-            if s.bulge > 0.0 {
-                t
-            } else {
-                -t
-            }
-        }
-    }
+    tangent_at(s, s.b)
 }
 
 /// Right-hand normal of a direction.

@@ -54,6 +54,11 @@ impl FabPath {
         }
     }
 
+    /// Whether it is one open straight segment (a LINE in DXF).
+    pub fn is_straight_line(&self) -> bool {
+        !self.closed && self.vertices.len() == 2 && self.vertices[0].bulge == 0.0
+    }
+
     /// Where the tool enters.
     pub fn start(&self) -> Point {
         self.vertices[0].p
