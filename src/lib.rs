@@ -16,6 +16,8 @@
 //! assert!(svg.contains("inkscape:label=\"CUT_OUTER\""));
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod build;
 pub mod components;
 pub mod compose;
