@@ -352,6 +352,16 @@ fn clamp_geometry(
     })
 }
 
+/// Number of switches the design's beam frame declares.
+fn built_switches(design: &Design) -> i64 {
+    design
+        .parts
+        .values()
+        .find(|t| t.get("kind").and_then(|k| k.as_str()) == Some(BeamFrame::KIND))
+        .and_then(|t| t.get("switches").and_then(|v| v.as_integer()))
+        .unwrap_or(2)
+}
+
 /// Writes the prediction onto the ANNOTATE layer, below the sheet.
 fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction) {
     let bb = sheet.bounding_box();
@@ -364,6 +374,14 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction) {
         design.material.thickness_mm
     )];
     match p.t_osc_s {
+        Some(t) if built_switches(design) == 1 => lines.push(format!(
+            "predicted delay {:.3} s at {:.3} A ({} model, {}); opens above {} A",
+            t,
+            p.current_a,
+            p.model,
+            design.environment.preset,
+            amps(p.i_min_a)
+        )),
         Some(t) => lines.push(format!(
             "predicted period {:.3} s at {:.3} A ({} model, {}); oscillates above {} A",
             t,

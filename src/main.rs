@@ -271,6 +271,13 @@ fn summary(built: &Built) -> String {
     let p = &built.prediction;
     let name = &built.design.design.name;
     match p.t_osc_s {
+        Some(t) if built.inputs.switches == 1 => format!(
+            "{name}: opens {t:.3} s after power-on at {:.3} A ({} model, {}); needs more than I_min = {} A",
+            p.current_a,
+            p.model,
+            built.inputs.environment,
+            amps(p.i_min_a)
+        ),
         Some(t) => format!(
             "{name}: T_osc = {t:.3} s at {:.3} A ({} model, {}); oscillates above I_min = {} A",
             p.current_a,

@@ -58,9 +58,14 @@ pub fn to_string(built: &Built) -> String {
     let _ = writeln!(o, "## Prediction\n");
     match p.t_osc_s {
         Some(t) => {
+            let what = if built.inputs.switches == 1 {
+                "delay until the switch opens"
+            } else {
+                "period"
+            };
             let _ = writeln!(
                 o,
-                "- period: **{t:.3} s** at {:.3} A ({} model, {} environment)",
+                "- {what}: **{t:.3} s** at {:.3} A ({} model, {} environment)",
                 p.current_a, p.model, d.environment.preset
             );
         }
