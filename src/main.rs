@@ -14,7 +14,13 @@ use std::process::ExitCode;
 ///
 /// Run with no command to build the reference oscillator into ./out.
 #[derive(Parser)]
-#[command(name = "cutfold", version, about, long_about = None)]
+#[command(
+    name = "cutfold",
+    version,
+    about,
+    long_about = None,
+    after_help = "Quick start:\n  cutfold                                      build the reference oscillator into ./out\n  cutfold period --set supply.current_a=0.58   predicted period and threshold current\n  cutfold build templates/swimmer.toml -o out/ --profile laser\n  cutfold sweep --vary supply.current_a=0.53:0.66:0.005 -o out/\n\nEvery command has --help. Documentation: docs/README.md"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
@@ -22,7 +28,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Build a template into SVG, DXF and a JSON report.
+    /// Build a template into cutter files (SVG, DXF, FOLD), a JSON report, a
+    /// PNG preview, the folded shape (OBJ) and a build sheet.
     ///
     /// Example: cutfold build templates/oscillator.toml -o out/ --set supply.current_a=0.58
     Build(BuildArgs),
