@@ -157,7 +157,18 @@ impl Study {
     fn rebuild(&self, values: &[(String, f64)], full: bool) -> Result<Prediction, Error> {
         let mut sets = self.sets.clone();
         sets.extend(values.iter().map(|(k, v)| format!("{k}={v}")));
-        let d = template::load_with(&self.source, &self.fragments, &sets)?;
+        let d = template::load_with(&self.source, &self.fragments, &sets).map_err(|e| match e {
+            // The values varied here arrive as overrides; say so.
+            InputError::Value {
+                mut at,
+                key,
+                message,
+            } if at.file == "--set" => {
+                at.file = "--vary".into();
+                InputError::Value { at, key, message }
+            }
+            other => other,
+        })?;
         let b = build(&d)?;
         Ok(if full {
             b.prediction
