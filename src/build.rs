@@ -210,7 +210,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         }
     }
     let mut spans: Vec<[String; 2]> = Vec::new();
-    for (owner, an) in &anchors {
+    for (_, an) in &anchors {
         let mut done: Vec<String> = Vec::new();
         for span in &an.spans {
             for site in span {
@@ -218,7 +218,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                     continue;
                 }
                 let r = an.hole_diameter_mm / 2.0;
-                asm.add_hole_at_site(owner, "tie", site, |p| Contour::circle(p, r))?;
+                asm.add_hole_at_site("tie", site, |p| Contour::circle(p, r))?;
                 done.push(site.clone());
             }
             spans.push(span.clone());

@@ -326,7 +326,6 @@ impl Assembly {
     /// decorate others, like actuator anchors).
     pub fn add_hole_at_site(
         &mut self,
-        owner: &str,
         name: &str,
         site: &str,
         contour_at: impl Fn(Point) -> Contour,
@@ -346,7 +345,6 @@ impl Assembly {
                     .then_some((i, s.face - p.first_face))
             })
             .expect("site face belongs to a part");
-        let _ = owner;
         self.placed[pi]
             .part
             .holes
@@ -508,9 +506,4 @@ pub fn check_overlaps(faces: &[Face]) -> Result<(), BuildError> {
         }
     }
     Ok(())
-}
-
-/// A unit vector at `deg` degrees from +x.
-pub fn dir(deg: f64) -> Vec2 {
-    Vec2::from_angle(deg.to_radians())
 }

@@ -292,7 +292,6 @@ impl Component for BeamFrame {
         let yg = -s2 - self.beam_gap_mm - self.beam_width_mm;
         p.marks
             .push(("glue".into(), Contour::rect(-c, yg, c, self.beam_width_mm)));
-        let _ = ctx;
         p
     }
 }
