@@ -334,24 +334,15 @@ fn stock(arg: &Option<String>) -> Result<Option<(f64, f64)>, Fail> {
     Ok(Some((w, h)))
 }
 
-/// Design-rule findings: errors fail (exit 1), warnings are printed.
+/// The cut plan and design-rule findings: errors fail (exit 1), warnings
+/// are returned to print.
 fn drc_gate(
     built: &Built,
     p: &cutfold::fab::Profile,
     stock_mm: Option<(f64, f64)>,
-) -> Result<Vec<cutfold::fab::drc::Finding>, Fail> {
+) -> Result<(cutfold::fab::Plan, Vec<cutfold::fab::drc::Finding>), Fail> {
     use cutfold::fab::drc::Severity;
-    let mut findings = cutfold::fab::drc::check(&built.sheet, p, stock_mm);
-    match cutfold::fab::plan(&built.sheet, p) {
-        Ok(plan) => findings.extend(cutfold::fab::drc::check_plan(&plan, p)),
-        Err(e) => findings.push(cutfold::fab::drc::Finding {
-            severity: Severity::Error,
-            rule: "kerf",
-            part: e.part.clone(),
-            at_mm: (0.0, 0.0),
-            message: e.message.clone(),
-        }),
-    }
+    let (plan, findings) = cutfold::fab::drc::check_all(&built.sheet, p, stock_mm);
     let errors: Vec<String> = findings
         .iter()
         .filter(|f| f.severity == Severity::Error)
@@ -369,7 +360,15 @@ fn drc_gate(
             ),
         });
     }
-    Ok(findings)
+    // A plan that cannot be made is an error finding, so it exists here.
+    let plan = plan.ok_or_else(|| Fail {
+        code: 1,
+        message: format!(
+            "{}: no cut plan for the {} profile",
+            built.design.design.name, p.name
+        ),
+    })?;
+    Ok((plan, findings))
 }
 
 fn run_build(args: &BuildArgs) -> Result<(), Fail> {
@@ -388,14 +387,14 @@ fn run_build(args: &BuildArgs) -> Result<(), Fail> {
         }
     }
     let (_, built) = load(&args.design)?;
-    let findings = drc_gate(&built, &prof, stock_mm)?;
+    let (plan, findings) = drc_gate(&built, &prof, stock_mm)?;
     let opts = export::Options {
         profile: prof,
         preview: false,
         dxf_version,
         formats: args.format.clone(),
     };
-    let files = export::render_all(&built, &opts).map_err(write_fail)?;
+    let files = export::render(&built, &plan, &findings, &opts).map_err(write_fail)?;
     for (name, bytes) in &files {
         let path = args.output.join(name);
         export::write_atomic(&path, bytes).map_err(write_fail)?;
@@ -419,20 +418,7 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, Fail> {
     let design = template::load_with(&source, &frags, &args.design.sets)
         .map_err(|e| Fail::input(e.to_string()))?;
     let findings: Vec<Finding> = match build(&design) {
-        Ok(built) => {
-            let mut f = cutfold::fab::drc::check(&built.sheet, &prof, stock_mm);
-            match cutfold::fab::plan(&built.sheet, &prof) {
-                Ok(plan) => f.extend(cutfold::fab::drc::check_plan(&plan, &prof)),
-                Err(e) => f.push(Finding {
-                    severity: Severity::Error,
-                    rule: "kerf",
-                    part: e.part,
-                    at_mm: (0.0, 0.0),
-                    message: e.message,
-                }),
-            }
-            f
-        }
+        Ok(built) => cutfold::fab::drc::check_all(&built.sheet, &prof, stock_mm).1,
         Err(BuildError::Overlap { a, b, area_mm2, at }) => vec![Finding {
             severity: Severity::Error,
             rule: "overlap",

@@ -173,6 +173,16 @@ pub const FORMATS: [&str; 7] = ["svg", "dxf", "fold", "json", "png", "obj", "md"
 pub fn render_all(built: &Built, opts: &Options) -> Result<Vec<(String, Vec<u8>)>, Error> {
     let plan = crate::fab::plan(&built.sheet, &opts.profile)?;
     let findings = crate::fab::drc::check(&built.sheet, &opts.profile, None);
+    render(built, &plan, &findings, opts)
+}
+
+/// Every requested output file for a plan already made and its findings.
+pub fn render(
+    built: &Built,
+    plan: &crate::fab::Plan,
+    findings: &[crate::fab::drc::Finding],
+    opts: &Options,
+) -> Result<Vec<(String, Vec<u8>)>, Error> {
     let stem = &built.design.design.name;
     let want = |f: &str| opts.formats.is_empty() || opts.formats.iter().any(|x| x == f);
     let mut out = Vec::new();
@@ -181,11 +191,11 @@ pub fn render_all(built: &Built, opts: &Options) -> Result<Vec<(String, Vec<u8>)
             continue;
         }
         let bytes = match f {
-            "svg" => svg::with_plan(built, &plan, opts).into_bytes(),
-            "dxf" => dxf::plan_to_bytes(built, &plan, opts.dxf_version)?,
+            "svg" => svg::with_plan(built, plan, opts).into_bytes(),
+            "dxf" => dxf::plan_to_bytes(built, plan, opts.dxf_version)?,
             "fold" => fold::to_string(built)?.into_bytes(),
-            "json" => json::to_string_with(built, &plan, &findings).into_bytes(),
-            "png" => png::to_bytes(built, opts)?,
+            "json" => json::to_string_with(built, plan, findings).into_bytes(),
+            "png" => png::with_plan(built, plan, opts)?,
             "obj" => obj::to_string(built).into_bytes(),
             _ => buildsheet::to_string(built).into_bytes(),
         };

@@ -26,11 +26,17 @@ pub fn usvg_options() -> usvg::Options<'static> {
 
 /// The preview PNG's bytes.
 pub fn to_bytes(built: &Built, opts: &Options) -> Result<Vec<u8>, Error> {
+    let plan = crate::fab::plan(&built.sheet, &opts.profile)?;
+    with_plan(built, &plan, opts)
+}
+
+/// The preview PNG of a plan already made.
+pub fn with_plan(built: &Built, plan: &crate::fab::Plan, opts: &Options) -> Result<Vec<u8>, Error> {
     let preview = Options {
         preview: true,
         ..opts.clone()
     };
-    let text = super::svg::to_string(built, &preview);
+    let text = super::svg::with_plan(built, plan, &preview);
     let fail = |m: String| Error::Write {
         path: format!("{}.png", built.design.design.name),
         source: std::io::Error::other(m),

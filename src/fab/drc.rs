@@ -315,6 +315,33 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
     out
 }
 
+/// Every check for a sheet under a profile, and the cut plan when it can
+/// be made (a plan that cannot, such as a hole smaller than the kerf, is
+/// itself an error finding).
+pub fn check_all(
+    sheet: &Sheet,
+    profile: &Profile,
+    stock_mm: Option<(f64, f64)>,
+) -> (Option<super::Plan>, Vec<Finding>) {
+    let mut findings = check(sheet, profile, stock_mm);
+    match super::plan(sheet, profile) {
+        Ok(plan) => {
+            findings.extend(check_plan(&plan, profile));
+            (Some(plan), findings)
+        }
+        Err(e) => {
+            findings.push(Finding {
+                severity: Severity::Error,
+                rule: "kerf",
+                part: e.part,
+                at_mm: (0.0, 0.0),
+                message: e.message,
+            });
+            (None, findings)
+        }
+    }
+}
+
 /// Checks a cut plan: every cut contour that should close does (holding
 /// tabs and perforations are open on purpose).
 pub fn check_plan(plan: &super::Plan, profile: &Profile) -> Vec<Finding> {
