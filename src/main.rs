@@ -923,8 +923,8 @@ fn default_range(
 
 /// The numeric value of a dotted key in the built design's parameters.
 fn lookup(built: &Built, key: &str) -> Option<f64> {
-    let r = export::json::report(built);
-    let mut v = &r["parameters"];
+    let params = export::json::parameters(built);
+    let mut v = &params;
     for seg in key.split('.') {
         v = v.get(seg)?;
     }

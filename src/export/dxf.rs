@@ -151,12 +151,7 @@ pub fn plan_to_bytes(built: &Built, plan: &Plan, version: Version) -> Result<Vec
 
 /// The DXF file's bytes with the plain profile.
 pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
-    let plan = crate::fab::plan(&built.sheet, &crate::fab::Profile::default()).map_err(|e| {
-        Error::Write {
-            path: format!("{}.dxf", built.design.design.name),
-            source: std::io::Error::other(e.to_string()),
-        }
-    })?;
+    let plan = crate::fab::plan_or_plain(&built.sheet, &crate::fab::Profile::default());
     plan_to_bytes(built, &plan, version)
 }
 

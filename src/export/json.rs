@@ -12,21 +12,22 @@ use serde_json::{json, Value};
 /// The report as a JSON value, with the plain profile's plan.
 pub fn report(built: &Built) -> Value {
     let plain = crate::fab::Profile::default();
-    match crate::fab::plan(&built.sheet, &plain) {
-        Ok(plan) => {
-            let findings = crate::fab::drc::check(&built.sheet, &plain, None);
-            report_with(built, &plan, &findings)
-        }
-        Err(_) => report_with(
-            built,
-            &crate::fab::Plan {
-                items: Vec::new(),
-                labels: Vec::new(),
-                stats: Default::default(),
-            },
-            &[],
-        ),
+    let plan = crate::fab::plan_or_plain(&built.sheet, &plain);
+    let findings = crate::fab::drc::check(&built.sheet, &plain, None);
+    report_with(built, &plan, &findings)
+}
+
+/// Every template value and every part parameter with its defaults filled
+/// in, as JSON.
+pub fn parameters(built: &Built) -> Value {
+    let mut parameters = serde_json::to_value(&built.design).unwrap_or(Value::Null);
+    if let Value::Object(m) = &mut parameters {
+        m.insert(
+            "parts".into(),
+            serde_json::to_value(&built.parts).unwrap_or(Value::Null),
+        );
     }
+    parameters
 }
 
 /// The report for a plan (profile, job statistics) and its design-rule
@@ -41,13 +42,7 @@ pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
             .iter()
             .map(|h| h.contour.perimeter_mm())
             .sum::<f64>();
-    let mut parameters = serde_json::to_value(&built.design).unwrap_or(Value::Null);
-    if let Value::Object(m) = &mut parameters {
-        m.insert(
-            "parts".into(),
-            serde_json::to_value(&built.parts).unwrap_or(Value::Null),
-        );
-    }
+    let parameters = parameters(built);
     let v = json!({
         "design": built.design.design.name,
         "tool": {"name": "cutfold", "version": env!("CARGO_PKG_VERSION")},

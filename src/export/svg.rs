@@ -103,18 +103,16 @@ fn text(l: &crate::sheet::Label, f: &Flip, opts: &Options) -> Text {
 }
 
 /// The sheet of `built` as an SVG document, made for `opts.profile`.
+///
+/// A plan that cannot be made (a hole smaller than the kerf) is a
+/// design-rule error the command line reports before writing; here the
+/// design is drawn as it is.
 pub fn to_string(built: &Built, opts: &Options) -> String {
-    match crate::fab::plan(&built.sheet, &opts.profile) {
-        Ok(plan) => with_plan(built, &plan, opts),
-        // A plan that cannot be made (a hole smaller than the kerf) is a
-        // design-rule error the command line reports before writing; draw
-        // the design as it is.
-        Err(_) => {
-            let plain = crate::fab::plan(&built.sheet, &crate::fab::Profile::default())
-                .expect("plain plans never fail");
-            with_plan(built, &plain, opts)
-        }
-    }
+    with_plan(
+        built,
+        &crate::fab::plan_or_plain(&built.sheet, &opts.profile),
+        opts,
+    )
 }
 
 /// The sheet of `built` drawn from a cut plan.
@@ -134,12 +132,9 @@ pub fn with_plan(built: &Built, plan: &Plan, opts: &Options) -> String {
     )
 }
 
-/// Any sheet as an SVG document (plain profile plan), with a title and
-/// metadata text.
+/// Any sheet as an SVG document, with a title and metadata text.
 pub fn sheet_to_string(sheet: &Sheet, title: &str, metadata: &str, opts: &Options) -> String {
-    let plan = crate::fab::plan(sheet, &opts.profile).unwrap_or_else(|_| {
-        crate::fab::plan(sheet, &crate::fab::Profile::default()).expect("plain plans never fail")
-    });
+    let plan = crate::fab::plan_or_plain(sheet, &opts.profile);
     render(&plan, Page::of_sheet(sheet), title, metadata, opts)
 }
 

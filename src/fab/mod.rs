@@ -333,6 +333,19 @@ pub fn plan(sheet: &Sheet, profile: &Profile) -> Result<Plan, FabError> {
     plan_many(&[sheet], profile)
 }
 
+/// The plan for `profile`, or, when that one cannot be made (a hole smaller
+/// than the kerf), the plain profile's plan, which always can: with no kerf
+/// and no tabs every contour is used as drawn.
+pub fn plan_or_plain(sheet: &Sheet, profile: &Profile) -> Plan {
+    plan(sheet, profile)
+        .or_else(|_| plan(sheet, &Profile::default()))
+        .unwrap_or_else(|_| Plan {
+            items: Vec::new(),
+            labels: sheet.labels.clone(),
+            stats: JobStats::default(),
+        })
+}
+
 /// Builds one plan for several sheets already placed on one stock sheet.
 pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError> {
     let half = profile.kerf_mm / 2.0;
