@@ -142,42 +142,21 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     kinds.sort_by_key(|(n, _)| *n != frame_name);
     for (name, kind) in &kinds {
         let (json, checked) = match kind {
-            Kind::Frame(p) => (
-                to_json(BeamFrame::KIND, p),
-                p.validate(&ctx).map(|_| p.build(&ctx)),
-            ),
-            Kind::Contact(p) => (
-                to_json(BiasedContact::KIND, p),
-                p.validate(&ctx).map(|_| p.build(&ctx)),
-            ),
+            Kind::Frame(p) => make(p, &ctx),
+            Kind::Contact(p) => make(p, &ctx),
             Kind::Anchors(p) => {
                 anchors.push((name.clone(), p.clone()));
-                (
-                    to_json(ActuatorAnchors::KIND, p),
-                    p.validate(&ctx).map(|_| p.build(&ctx)),
-                )
+                make(p, &ctx)
             }
-            Kind::Paddle(p) => (
-                to_json(Paddle::KIND, p),
-                p.validate(&ctx).map(|_| p.build(&ctx)),
-            ),
-            Kind::Stabilizer(p) => (
-                to_json(Stabilizer::KIND, p),
-                p.validate(&ctx).map(|_| p.build(&ctx)),
-            ),
+            Kind::Paddle(p) => make(p, &ctx),
+            Kind::Stabilizer(p) => make(p, &ctx),
             Kind::Led(p) => {
                 let [a, b] = p.counts();
                 led[0] += a;
                 led[1] += b;
-                (
-                    to_json(LedPanel::KIND, p),
-                    p.validate(&ctx).map(|_| p.build(&ctx)),
-                )
+                make(p, &ctx)
             }
-            Kind::Agitator(p) => (
-                to_json(Agitator::KIND, p),
-                p.validate(&ctx).map(|_| p.build(&ctx)),
-            ),
+            Kind::Agitator(p) => make(p, &ctx),
         };
         resolved.insert(name.clone(), json);
         let part = checked.map_err(|e| components::param_error(name, e))?;
@@ -272,7 +251,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     };
     let inputs = model::resolve(design, &derived);
     let prediction = model::predict(&inputs);
-    annotate(&mut sheet, design, &prediction);
+    annotate(&mut sheet, design, &prediction, derived.switches);
     Ok(Built {
         design: design.clone(),
         parts: resolved,
@@ -289,6 +268,11 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         inputs,
         prediction,
     })
+}
+
+/// A component's parameters as JSON (with its kind) and its validated part.
+fn make<C: Component>(p: &C, ctx: &Context) -> (serde_json::Value, Result<Part, (String, String)>) {
+    (to_json(C::KIND, p), p.validate(ctx).map(|_| p.build(ctx)))
 }
 
 fn to_json<T: Serialize>(kind: &str, p: &T) -> serde_json::Value {
@@ -352,18 +336,8 @@ fn clamp_geometry(
     })
 }
 
-/// Number of switches the design's beam frame declares.
-fn built_switches(design: &Design) -> i64 {
-    design
-        .parts
-        .values()
-        .find(|t| t.get("kind").and_then(|k| k.as_str()) == Some(BeamFrame::KIND))
-        .and_then(|t| t.get("switches").and_then(|v| v.as_integer()))
-        .unwrap_or(2)
-}
-
 /// Writes the prediction onto the ANNOTATE layer, below the sheet.
-fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction) {
+fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction, switches: u32) {
     let bb = sheet.bounding_box();
     let h = 3.0;
     let mut lines = vec![format!(
@@ -374,7 +348,7 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction) {
         design.material.thickness_mm
     )];
     match p.t_osc_s {
-        Some(t) if built_switches(design) == 1 => lines.push(format!(
+        Some(t) if switches == 1 => lines.push(format!(
             "predicted delay {:.3} s at {:.3} A ({} model, {}); opens above {} A",
             t,
             p.current_a,

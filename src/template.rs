@@ -285,17 +285,41 @@ fn merge(into: &mut toml::Table, from: toml::Table) {
     }
 }
 
-fn parse_table(source: &Source) -> Result<toml::Table, InputError> {
-    if let Err(e) = toml::de::DeTable::parse(&source.text) {
-        return Err(InputError::Syntax {
-            at: locate(source, e.span().map(|s| s.start)),
-            message: e.message().trim().to_string(),
-        });
-    }
-    toml::from_str(&source.text).map_err(|e| InputError::Syntax {
+fn syntax_error(source: &Source, e: &toml::de::Error) -> InputError {
+    InputError::Syntax {
         at: locate(source, e.span().map(|s| s.start)),
         message: e.message().trim().to_string(),
-    })
+    }
+}
+
+/// Parses TOML twice: with positions (for messages) and as a table.
+pub fn parse(
+    source: &Source,
+) -> Result<(toml::Spanned<toml::de::DeTable<'_>>, toml::Table), InputError> {
+    let spans = toml::de::DeTable::parse(&source.text).map_err(|e| syntax_error(source, &e))?;
+    let table = toml::from_str(&source.text).map_err(|e| syntax_error(source, &e))?;
+    Ok((spans, table))
+}
+
+/// Reads a TOML file into `T` (unknown keys are errors when `T` denies
+/// them), then runs `check`; every error carries its line:column and key.
+pub fn read<T: serde::de::DeserializeOwned>(
+    source: &Source,
+    check: impl Fn(&T) -> Result<(), (String, String)>,
+) -> Result<T, InputError> {
+    let (spans, table) = parse(source)?;
+    let v: T = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let key = e.path().to_string();
+        value_error(
+            source,
+            &spans,
+            &[],
+            &key,
+            e.inner().message().trim().to_string(),
+        )
+    })?;
+    check(&v).map_err(|(key, message)| value_error(source, &spans, &[], &key, message))?;
+    Ok(v)
 }
 
 /// Leaf key paths of a table, dotted.
@@ -323,25 +347,13 @@ pub fn load_with(
     let mut frag_keys: Vec<(usize, String)> = Vec::new();
     let mut merged = Vec::new();
     for (i, f) in fragments.iter().enumerate() {
-        let t = parse_table(f)?;
+        let (_, t) = parse(f)?;
         let mut keys = Vec::new();
         leaf_keys(&t, "", &mut keys);
         frag_keys.extend(keys.into_iter().map(|k| (i, k)));
         merged.push(t);
     }
-    let spans = match toml::de::DeTable::parse(&source.text) {
-        Ok(t) => t,
-        Err(e) => {
-            return Err(InputError::Syntax {
-                at: locate(source, e.span().map(|s| s.start)),
-                message: e.message().trim().to_string(),
-            })
-        }
-    };
-    let mut table: toml::Table = toml::from_str(&source.text).map_err(|e| InputError::Syntax {
-        at: locate(source, e.span().map(|s| s.start)),
-        message: e.message().trim().to_string(),
-    })?;
+    let (spans, mut table) = parse(source)?;
     for t in merged {
         merge(&mut table, t);
     }

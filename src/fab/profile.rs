@@ -193,29 +193,7 @@ impl Profile {
             name: name_or_path.to_string(),
             text,
         };
-        let spans = toml::de::DeTable::parse(&src.text).map_err(|e| InputError::Syntax {
-            at: crate::template::locate(&src, e.span().map(|s| s.start)),
-            message: e.message().trim().to_string(),
-        })?;
-        let table: toml::Table = toml::from_str(&src.text).map_err(|e| InputError::Syntax {
-            at: crate::template::locate(&src, e.span().map(|s| s.start)),
-            message: e.message().trim().to_string(),
-        })?;
-        let p: Profile =
-            serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-                let key = e.path().to_string();
-                InputError::Value {
-                    at: crate::template::locate(&src, crate::template::find_span(&spans, &key)),
-                    key,
-                    message: e.inner().message().trim().to_string(),
-                }
-            })?;
-        p.check().map_err(|(key, message)| InputError::Value {
-            at: crate::template::locate(&src, crate::template::find_span(&spans, &key)),
-            key,
-            message,
-        })?;
-        Ok(p)
+        crate::template::read(&src, Profile::check)
     }
 
     /// Checks every value; the error is (key, message).
