@@ -382,17 +382,11 @@ fn fold_files_are_well_formed() {
 
 #[test]
 fn fold_files_pass_the_reference_libraries_when_available() {
-    let required = std::env::var_os("CUTFOLD_REQUIRE_FOLDJS").is_some();
     let modules = std::env::var("CUTFOLD_NODE_MODULES").ok();
     let have = modules
         .as_ref()
         .is_some_and(|m| std::path::Path::new(m).join("rabbit-ear").exists());
-    if !have {
-        assert!(
-            !required,
-            "CUTFOLD_REQUIRE_FOLDJS is set but rabbit-ear is not installed"
-        );
-        eprintln!("rabbit-ear/fold not installed: FOLD validation skipped (CI installs them)");
+    if !common::optional_reader(have, "CUTFOLD_REQUIRE_FOLDJS", "rabbit-ear and fold") {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

@@ -198,17 +198,11 @@ fn svg_layers_follow_the_conventions() {
 
 #[test]
 fn dxf_passes_ezdxf_audit_when_available() {
-    let required = std::env::var_os("CUTFOLD_REQUIRE_EZDXF").is_some();
-    let have = std::process::Command::new("python3")
-        .args(["-c", "import ezdxf"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !have {
-        assert!(
-            !required,
-            "CUTFOLD_REQUIRE_EZDXF is set but ezdxf is not installed"
-        );
-        eprintln!("ezdxf not installed: strict audit skipped (CI installs it)");
+    if !common::optional_reader(
+        common::python_has("ezdxf"),
+        "CUTFOLD_REQUIRE_EZDXF",
+        "ezdxf",
+    ) {
         return;
     }
     let dir = tempfile::tempdir().unwrap();
@@ -267,14 +261,11 @@ if bad:
 
 #[test]
 fn svg_reads_back_at_true_scale_in_a_second_parser_when_available() {
-    let required = std::env::var_os("CUTFOLD_REQUIRE_EZDXF").is_some();
-    let have = std::process::Command::new("python3")
-        .args(["-c", "import svgelements"])
-        .status()
-        .is_ok_and(|s| s.success());
-    if !have {
-        assert!(!required, "CI installs svgelements; it is missing");
-        eprintln!("svgelements not installed: second SVG parser skipped (CI installs it)");
+    if !common::optional_reader(
+        common::python_has("svgelements"),
+        "CUTFOLD_REQUIRE_EZDXF",
+        "svgelements",
+    ) {
         return;
     }
     let dir = tempfile::tempdir().unwrap();

@@ -31,3 +31,25 @@ pub fn templates() -> Vec<String> {
     v.sort();
     v
 }
+
+/// Whether an optional third-party reader is installed. When the CI
+/// variable `require_env` is set it must be (the test fails otherwise);
+/// without it a missing reader skips the check with a message.
+pub fn optional_reader(have: bool, require_env: &str, what: &str) -> bool {
+    if !have {
+        assert!(
+            std::env::var_os(require_env).is_none(),
+            "{require_env} is set but {what} is not installed"
+        );
+        eprintln!("{what} not installed: check skipped (CI installs it)");
+    }
+    have
+}
+
+/// Whether python3 can import `module`.
+pub fn python_has(module: &str) -> bool {
+    std::process::Command::new("python3")
+        .args(["-c", &format!("import {module}")])
+        .status()
+        .is_ok_and(|s| s.success())
+}
