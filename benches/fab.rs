@@ -6,8 +6,8 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use cutfold::build::build;
 use cutfold::fab::{plan_many, Profile};
+use cutfold::input::{load, Source};
 use cutfold::panel::place;
-use cutfold::template::{load, Source};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {

@@ -3,9 +3,9 @@
 //!     cargo bench --bench model
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use cutfold::input::Source;
 use cutfold::model;
 use cutfold::study::{sweep, Study, Vary};
-use cutfold::template::Source;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {

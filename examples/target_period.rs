@@ -8,8 +8,8 @@
 
 use cutfold::build::build;
 use cutfold::export::{self, Options};
+use cutfold::input::{load, Source};
 use cutfold::study::Study;
-use cutfold::template::{load, Source};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);

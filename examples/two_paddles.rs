@@ -10,7 +10,7 @@
 use cutfold::build::build;
 use cutfold::components::{beam_frame::BeamFrame, paddle::Paddle, stabilizer::Stabilizer};
 use cutfold::export::{self, Options};
-use cutfold::template::Design;
+use cutfold::input::Design;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::path::PathBuf::from(std::env::args().nth(1).unwrap_or_else(|| "out".into()));
@@ -45,7 +45,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         d.join("frame.bottom", &format!("{name}.hinge"), -90.0, offset_mm);
     }
     // Check every value as a template would be checked.
-    cutfold::template::check(&d).map_err(|(k, m)| format!("{k}: {m}"))?;
+    cutfold::input::check(&d).map_err(|e| e.to_string())?;
 
     let built = build(&d)?;
     for (name, bytes) in export::render_all(&built, &Options::default())? {

@@ -2,25 +2,21 @@
 //! template -> components -> net -> folded state -> model.
 //!
 //! ```
-//! let src = cutfold::template::Source::reference();
-//! let design = cutfold::template::load(&src, &[]).unwrap();
+//! let src = cutfold::input::Source::reference();
+//! let design = cutfold::input::load(&src, &[]).unwrap();
 //! let built = cutfold::build::build(&design).unwrap();
 //! let t = built.prediction.t_osc_s.unwrap();
 //! assert!((t - 4.255).abs() < 0.01);
 //! ```
 
-use crate::components::{
-    self, actuator_anchors::ActuatorAnchors, agitator::Agitator, beam_frame::BeamFrame,
-    biased_contact::BiasedContact, led_panel::LedPanel, paddle::Paddle, stabilizer::Stabilizer,
-    Component, Context,
-};
+use crate::components::{self, ActuatorTie, AnyComponent, BeamRole, Context};
 use crate::compose::{Assembly, Part};
 use crate::error::BuildError;
 use crate::folded::Folded;
 use crate::geom::Contour;
-use crate::model::{self, amps, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
-use crate::sheet::{Label, Layer, Sheet};
-use crate::template::Design;
+use crate::input::Design;
+use crate::model::{self, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
+use crate::sheet::{FaceRole, Label, Layer, Sheet};
 use glam::DVec3;
 use kurbo::Point;
 use serde::Serialize;
@@ -73,94 +69,49 @@ pub struct Built {
     pub prediction: Prediction,
 }
 
-enum Kind {
-    Frame(BeamFrame),
-    Contact(BiasedContact),
-    Anchors(ActuatorAnchors),
-    Paddle(Paddle),
-    Stabilizer(Stabilizer),
-    Led(LedPanel),
-    Agitator(Agitator),
-}
-
-fn kind_of(name: &str, table: &toml::Table) -> Result<Kind, BuildError> {
-    let kind = table.get("kind").and_then(|v| v.as_str()).unwrap_or("");
-    let wrap = |e| components::param_error(name, e);
-    Ok(match kind {
-        BeamFrame::KIND => Kind::Frame(components::params(table).map_err(wrap)?),
-        BiasedContact::KIND => Kind::Contact(components::params(table).map_err(wrap)?),
-        ActuatorAnchors::KIND => Kind::Anchors(components::params(table).map_err(wrap)?),
-        Paddle::KIND => Kind::Paddle(components::params(table).map_err(wrap)?),
-        Stabilizer::KIND => Kind::Stabilizer(components::params(table).map_err(wrap)?),
-        LedPanel::KIND => Kind::Led(components::params(table).map_err(wrap)?),
-        Agitator::KIND => Kind::Agitator(components::params(table).map_err(wrap)?),
-        other => {
-            return Err(BuildError::Parameter {
-                key: format!("parts.{name}.kind"),
-                message: format!(
-                    "unknown component kind {other:?}; expected one of {}",
-                    components::KINDS.join(", ")
-                ),
-            })
-        }
-    })
-}
-
 /// Builds the sheet and its prediction.
 pub fn build(design: &Design) -> Result<Built, BuildError> {
     let a = &design.actuator;
-    let mut kinds: Vec<(String, Kind)> = Vec::new();
+    let mut parts: Vec<(String, Box<dyn AnyComponent>)> = Vec::new();
     for (name, table) in &design.parts {
-        kinds.push((name.clone(), kind_of(name, table)?));
+        parts.push((name.clone(), components::read(name, table)?));
     }
-    let frames: Vec<&(String, Kind)> = kinds
+    let beams: Vec<(String, BeamRole)> = parts
         .iter()
-        .filter(|(_, k)| matches!(k, Kind::Frame(_)))
+        .filter_map(|(n, c)| c.role().beam.map(|b| (n.clone(), b)))
         .collect();
-    let (frame_name, frame) = match frames.as_slice() {
-        [(n, Kind::Frame(f))] => (n.clone(), f.clone()),
-        _ => {
-            return Err(BuildError::Parameter {
-                key: "parts".into(),
-                message: format!(
-                    "a design needs exactly one part of kind beam-frame, found {}",
-                    frames.len()
-                ),
-            })
-        }
+    let (frame_name, beam) = match beams.as_slice() {
+        [(n, b)] => (n.clone(), *b),
+        _ => return Err(BuildError::Parameter {
+            key: "parts".into(),
+            message: format!(
+                "a design needs exactly one part that holds the beam (kind beam-frame), found {}",
+                beams.len()
+            ),
+        }),
     };
     let ctx = Context {
         actuator_length_mm: [a.length_mm, a.second_length_mm.unwrap_or(a.length_mm)],
         thickness_mm: design.material.thickness_mm,
-        actuator_height_mm: frame.centre_height_mm(),
+        actuator_height_mm: beam.centre_height_mm,
     };
     let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
     let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
-    let mut anchors: Vec<(String, ActuatorAnchors)> = Vec::new();
+    let mut ties: Vec<Vec<ActuatorTie>> = Vec::new();
     let mut led = [0usize; 2];
-    // The frame first: the other parts' ranges depend on it.
-    kinds.sort_by_key(|(n, _)| *n != frame_name);
-    for (name, kind) in &kinds {
-        let (json, checked) = match kind {
-            Kind::Frame(p) => make(p, &ctx),
-            Kind::Contact(p) => make(p, &ctx),
-            Kind::Anchors(p) => {
-                anchors.push((name.clone(), p.clone()));
-                make(p, &ctx)
-            }
-            Kind::Paddle(p) => make(p, &ctx),
-            Kind::Stabilizer(p) => make(p, &ctx),
-            Kind::Led(p) => {
-                let [a, b] = p.counts();
-                led[0] += a;
-                led[1] += b;
-                make(p, &ctx)
-            }
-            Kind::Agitator(p) => make(p, &ctx),
-        };
-        resolved.insert(name.clone(), json);
-        let part = checked.map_err(|e| components::param_error(name, e))?;
-        built_parts.insert(name.clone(), part);
+    // The beam's part first: the other parts' ranges depend on it.
+    parts.sort_by_key(|(n, _)| *n != frame_name);
+    for (name, c) in &parts {
+        resolved.insert(name.clone(), c.params_json());
+        c.validate(&ctx)
+            .map_err(|e| components::param_error(name, e))?;
+        let role = c.role();
+        if !role.actuators.is_empty() {
+            ties.push(role.actuators);
+        }
+        led[0] += role.led_sites[0];
+        led[1] += role.led_sites[1];
+        built_parts.insert(name.clone(), c.build(&ctx));
     }
 
     let root = built_parts.remove(&frame_name).expect("frame built");
@@ -189,24 +140,24 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         }
     }
     let mut spans: Vec<[String; 2]> = Vec::new();
-    for (_, an) in &anchors {
-        let mut done: Vec<String> = Vec::new();
-        for span in &an.spans {
-            for site in span {
-                if done.contains(site) {
+    for part_ties in &ties {
+        let mut done: Vec<&str> = Vec::new();
+        for t in part_ties {
+            for site in [&t.from, &t.to] {
+                if done.contains(&site.as_str()) {
                     continue;
                 }
-                let r = an.hole_diameter_mm / 2.0;
+                let r = t.hole_diameter_mm / 2.0;
                 asm.add_hole_at_site("tie", site, |p| Contour::circle(p, r))?;
-                done.push(site.clone());
+                done.push(site);
             }
-            spans.push(span.clone());
+            spans.push([t.from.clone(), t.to.clone()]);
         }
     }
     let mut sheet = asm.build(&design.design.name)?;
     let folded = Folded::fold(&sheet);
 
-    let clamp = clamp_geometry(&sheet, &folded, &frame_name, &frame)?;
+    let clamp = clamp_geometry(&sheet, &folded, &frame_name, &beam)?;
     let centre_site = format!("{frame_name}.centre");
     let site3 = |name: &str| -> Result<DVec3, BuildError> {
         // The folded net holds the beam straight and unbuckled; once clamped
@@ -237,8 +188,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let clamp_span = clamp.span_mm;
     let geometry = BeamGeometry {
         span_mm: clamp_span,
-        flat_length_mm: frame.flat_length_mm,
-        width_mm: frame.beam_width_mm,
+        flat_length_mm: beam.flat_length_mm,
+        width_mm: beam.width_mm,
         thickness_mm: design.material.thickness_mm,
         youngs_modulus_mpa: design.material.youngs_modulus_mpa,
     };
@@ -246,12 +197,12 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let l2 = actuators.get(1).map_or(l1, |s| s.length_mm);
     let derived = DerivedGeometry {
         actuator_length_mm: [l1, l2],
-        switches: frame.switches.min(actuators.len() as u32),
+        switches: beam.switches.min(actuators.len() as u32),
         beam: geometry,
     };
     let inputs = model::resolve(design, &derived);
     let prediction = model::predict(&inputs);
-    annotate(&mut sheet, design, &prediction, derived.switches);
+    annotate(&mut sheet, design, &inputs, &prediction);
     Ok(Built {
         design: design.clone(),
         parts: resolved,
@@ -270,19 +221,6 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     })
 }
 
-/// A component's parameters as JSON (with its kind) and its validated part.
-fn make<C: Component>(p: &C, ctx: &Context) -> (serde_json::Value, Result<Part, (String, String)>) {
-    (to_json(C::KIND, p), p.validate(ctx).map(|_| p.build(ctx)))
-}
-
-fn to_json<T: Serialize>(kind: &str, p: &T) -> serde_json::Value {
-    let mut v = serde_json::to_value(p).unwrap_or(serde_json::Value::Null);
-    if let serde_json::Value::Object(m) = &mut v {
-        m.insert("kind".into(), serde_json::Value::String(kind.into()));
-    }
-    v
-}
-
 /// The beam's clamps in the folded state.
 struct Clamp {
     /// Root clamp point at mid-width of the strip, mm.
@@ -298,21 +236,27 @@ fn clamp_geometry(
     sheet: &Sheet,
     folded: &Folded,
     frame: &str,
-    params: &BeamFrame,
+    params: &BeamRole,
 ) -> Result<Clamp, BuildError> {
-    let face = |n: &str| {
+    let face = |role: FaceRole| {
         sheet
-            .face_index(frame, n)
-            .ok_or_else(|| BuildError::UnknownSite(format!("{frame}.{n}")))
+            .face_with_role(frame, role)
+            .ok_or_else(|| BuildError::Parameter {
+                key: format!("parts.{frame}"),
+                message: format!("the part that holds the beam marks no {role:?} face"),
+            })
     };
-    let (beam, wall2) = (face("beam")?, face("wall_2")?);
+    let beam = face(FaceRole::Beam)?;
+    let root_tab = face(FaceRole::BeamRootTab)?;
+    let wall2 = face(FaceRole::FarClampWall)?;
     let fold = sheet
         .folds
         .iter()
-        .find(|f| {
-            f.faces.contains(&beam) && f.faces.contains(&face("root_tab").unwrap_or(usize::MAX))
-        })
-        .ok_or_else(|| BuildError::UnknownSite(format!("{frame}.beam root fold")))?;
+        .find(|f| f.faces.contains(&beam) && f.faces.contains(&root_tab))
+        .ok_or_else(|| BuildError::Parameter {
+            key: format!("parts.{frame}"),
+            message: "the beam has no fold with its root tab to clamp it".into(),
+        })?;
     let root = folded.point(beam, fold.a.midpoint(fold.b));
     // Beam axis: from the root fold toward the far end in the flat, folded.
     let tip = folded.point(
@@ -337,7 +281,7 @@ fn clamp_geometry(
 }
 
 /// Writes the prediction onto the ANNOTATE layer, below the sheet.
-fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction, switches: u32) {
+fn annotate(sheet: &mut Sheet, design: &Design, inputs: &Inputs, p: &Prediction) {
     let bb = sheet.bounding_box();
     let h = 3.0;
     let mut lines = vec![format!(
@@ -347,32 +291,11 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction, switches: u32) {
         design.material.film,
         design.material.thickness_mm
     )];
-    match p.t_osc_s {
-        Some(t) if switches == 1 => lines.push(format!(
-            "predicted delay {:.3} s at {:.3} A ({} model, {}); opens above {} A",
-            t,
-            p.current_a,
-            p.model,
-            design.environment.preset,
-            amps(p.i_min_a)
-        )),
-        Some(t) => lines.push(format!(
-            "predicted period {:.3} s at {:.3} A ({} model, {}); oscillates above {} A",
-            t,
-            p.current_a,
-            p.model,
-            design.environment.preset,
-            amps(p.i_min_a)
-        )),
-        None => {
-            lines.push(format!(
-                "WILL NOT OSCILLATE at {:.3} A (threshold {} A):",
-                p.current_a,
-                amps(p.i_min_a)
-            ));
-            lines.extend(p.reasons.iter().cloned());
-        }
-    }
+    lines.extend(
+        model::text::verdict(inputs, p, "")
+            .lines()
+            .map(str::to_string),
+    );
     for (k, text) in lines.into_iter().enumerate() {
         sheet.labels.push(Label {
             text,

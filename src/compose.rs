@@ -7,9 +7,9 @@
 //! other way, centred on it (plus an offset along it), and records a fold
 //! along the overlap of the two edges.
 
-use crate::error::BuildError;
+use crate::error::{BuildError, Overlap};
 use crate::geom::{Contour, EPS_MM};
-use crate::sheet::{Face, Fold, Hole, Label, Mark, Sheet, Site};
+use crate::sheet::{Face, FaceRole, Fold, Hole, Label, Mark, Sheet, Site};
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::float::relate::FloatPredicateOverlay;
@@ -68,6 +68,8 @@ pub struct Part {
     pub ports: Vec<Port>,
     /// Named points: (name, face index, position).
     pub sites: Vec<(String, usize, Point)>,
+    /// Roles of faces the build must find: (face index, role).
+    pub roles: Vec<(usize, FaceRole)>,
 }
 
 impl Part {
@@ -76,6 +78,11 @@ impl Part {
         debug_assert!(outline.is_ccw(), "face {name} must be counter-clockwise");
         self.faces.push((name.to_string(), outline));
         self.faces.len() - 1
+    }
+
+    /// Marks face `face` with a role the build looks for.
+    pub fn role(&mut self, face: usize, role: FaceRole) {
+        self.roles.push((face, role));
     }
 
     /// Adds a port on face `face` from `a` to `b`.
@@ -130,6 +137,7 @@ impl Part {
                 .iter()
                 .map(|(s, p, h)| (s.clone(), t(*p), *h))
                 .collect(),
+            roles: self.roles.clone(),
             ports: self
                 .ports
                 .iter()
@@ -360,11 +368,13 @@ impl Assembly {
             ..Sheet::default()
         };
         for p in &self.placed {
-            for (name, c) in &p.part.faces {
+            for (i, (name, c)) in p.part.faces.iter().enumerate() {
+                let role = p.part.roles.iter().find(|(f, _)| *f == i).map(|r| r.1);
                 sheet.faces.push(Face {
                     part: p.name.clone(),
                     name: name.clone(),
                     outline: c.clone(),
+                    role,
                 });
             }
         }
@@ -462,6 +472,15 @@ const MIN_OVERLAP_MM2: f64 = 0.01;
 
 /// Fails with the names of the first two faces whose interiors overlap.
 pub fn check_overlaps(faces: &[Face]) -> Result<(), BuildError> {
+    match first_overlap(faces) {
+        Some(o) => Err(BuildError::Overlap(o)),
+        None => Ok(()),
+    }
+}
+
+/// The first two faces (in face order) whose interiors overlap.
+#[must_use]
+pub fn first_overlap(faces: &[Face]) -> Option<Overlap> {
     let polys: Vec<Vec<[f64; 2]>> = faces
         .iter()
         .map(|f| {
@@ -497,13 +516,13 @@ pub fn check_overlaps(faces: &[Face]) -> Result<(), BuildError> {
                 continue;
             }
             let c = boxes[i].intersect(boxes[j]).center();
-            return Err(BuildError::Overlap {
+            return Some(Overlap {
                 a: format!("{}.{}", faces[i].part, faces[i].name),
                 b: format!("{}.{}", faces[j].part, faces[j].name),
                 area_mm2: area,
-                at: (c.x, c.y),
+                at_mm: (c.x, c.y),
             });
         }
     }
-    Ok(())
+    None
 }

@@ -69,6 +69,31 @@ pub enum InputError {
     },
 }
 
+/// Two faces of the flat layout whose interiors overlap.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[error(
+    "parts overlap in the flat layout: {a} and {b} share {area_mm2:.2} mm² around ({:.2}, {:.2}) mm",
+    at_mm.0, at_mm.1
+)]
+pub struct Overlap {
+    /// First face (`part.face`).
+    pub a: String,
+    /// Second face.
+    pub b: String,
+    /// Overlapping area, mm².
+    pub area_mm2: f64,
+    /// Centre of the overlap's bounding box, mm.
+    pub at_mm: (f64, f64),
+}
+
+impl Overlap {
+    /// The part of the first face.
+    #[must_use]
+    pub fn part(&self) -> &str {
+        self.a.split('.').next().unwrap_or("")
+    }
+}
+
 /// A design that cannot be turned into a valid sheet.
 #[derive(Debug, Error)]
 pub enum BuildError {
@@ -110,20 +135,8 @@ pub enum BuildError {
     #[error("no site named `{0}`")]
     UnknownSite(String),
     /// Two faces overlap in the flat layout.
-    #[error(
-        "parts overlap in the flat layout: {a} and {b} share {area_mm2:.2} mm² around ({:.2}, {:.2}) mm",
-        at.0, at.1
-    )]
-    Overlap {
-        /// First face (`part.face`).
-        a: String,
-        /// Second face.
-        b: String,
-        /// Overlapping area, mm².
-        area_mm2: f64,
-        /// Centre of the overlap's bounding box, mm.
-        at: (f64, f64),
-    },
+    #[error("{0}")]
+    Overlap(Overlap),
     /// A part parameter outside its range.
     #[error("key `{key}`: {message}")]
     Parameter {
@@ -132,6 +145,48 @@ pub enum BuildError {
         /// Allowed range and value.
         message: String,
     },
+}
+
+/// A fabrication problem that stops the plan.
+#[derive(Clone, Debug, PartialEq, Error)]
+#[error("{part}: {message}")]
+pub struct FabError {
+    /// Part (component instance).
+    pub part: String,
+    /// What is wrong, with numbers.
+    pub message: String,
+}
+
+/// A value outside what is allowed: the key (relative to the table being
+/// checked, e.g. `span_mm` in a part or `supply.current_a` in a design)
+/// and what was expected. Validation returns it; the loader adds the
+/// location.
+#[derive(Clone, Debug, PartialEq, Eq, Error)]
+#[error("key `{key}`: {message}")]
+pub struct Invalid {
+    /// Dotted key path.
+    pub key: String,
+    /// What was expected and what was found.
+    pub message: String,
+}
+
+impl Invalid {
+    /// An invalid value at `key`.
+    pub fn new(key: impl Into<String>, message: impl Into<String>) -> Invalid {
+        Invalid {
+            key: key.into(),
+            message: message.into(),
+        }
+    }
+
+    /// The same problem with `prefix.` in front of the key.
+    #[must_use]
+    pub fn within(self, prefix: &str) -> Invalid {
+        Invalid {
+            key: format!("{prefix}.{}", self.key),
+            message: self.message,
+        }
+    }
 }
 
 /// Any library error.
@@ -145,7 +200,7 @@ pub enum Error {
     Build(#[from] BuildError),
     /// The sheet cannot be made with the chosen profile.
     #[error(transparent)]
-    Fab(#[from] crate::fab::FabError),
+    Fab(#[from] FabError),
     /// Writing an output file failed.
     #[error("{path}: cannot write: {source}")]
     Write {

@@ -8,8 +8,8 @@
 //! [`folded`] state -> [`model`] -> [`export`].
 //!
 //! ```
-//! use cutfold::{build, template};
-//! let design = template::load(&template::Source::reference(), &["supply.current_a=0.58".into()]).unwrap();
+//! use cutfold::{build, input};
+//! let design = input::load(&input::Source::reference(), &["supply.current_a=0.58".into()]).unwrap();
 //! let built = build::build(&design).unwrap();
 //! assert!(built.prediction.oscillates);
 //! let svg = cutfold::export::svg::to_string(&built, &Default::default());
@@ -26,11 +26,11 @@ pub mod export;
 pub mod fab;
 pub mod folded;
 pub mod geom;
+pub mod input;
 pub mod model;
 pub mod panel;
 pub mod plot;
 pub mod sheet;
 pub mod study;
-pub mod template;
 
 pub use error::Error;

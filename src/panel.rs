@@ -46,6 +46,10 @@ pub struct Panel {
     pub utilisation: f64,
 }
 
+/// Most copies (of all designs together) one panel run places: enough for
+/// a long production run, small enough to plan in seconds.
+pub const MAX_COPIES: usize = 2_000;
+
 /// Places `copies` of each design on stock sheets of `stock_mm`.
 pub fn place(
     designs: &[Sheet],

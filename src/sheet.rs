@@ -77,6 +77,20 @@ impl Layer {
     }
 }
 
+/// What a face does in the device, for the faces the build must find
+/// (the beam and its clamps). Components mark them; nothing looks faces up
+/// by name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FaceRole {
+    /// The bistable beam strip.
+    Beam,
+    /// The tab that clamps the beam's root end (its fold with the beam is
+    /// the root clamp line).
+    BeamRootTab,
+    /// The wall the beam's far end is clamped to.
+    FarClampWall,
+}
+
 /// A rigid plate of the net.
 #[derive(Clone, Debug)]
 pub struct Face {
@@ -86,6 +100,8 @@ pub struct Face {
     pub name: String,
     /// Outline, counter-clockwise, mm.
     pub outline: Contour,
+    /// Its role in the device, if the build needs to find it.
+    pub role: Option<FaceRole>,
 }
 
 /// A fold between two faces.
@@ -322,7 +338,14 @@ impl Sheet {
             - self.holes.iter().map(|h| h.contour.area_mm2()).sum::<f64>()
     }
 
-    /// Index of the face with the given part and face name.
+    /// Index of the face of part `part` that has `role`.
+    pub fn face_with_role(&self, part: &str, role: FaceRole) -> Option<usize> {
+        self.faces
+            .iter()
+            .position(|f| f.part == part && f.role == Some(role))
+    }
+
+    /// Index of face `name` of part `part`.
     pub fn face_index(&self, part: &str, name: &str) -> Option<usize> {
         self.faces
             .iter()

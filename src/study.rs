@@ -10,8 +10,8 @@
 
 use crate::build::{build, Built};
 use crate::error::{Error, InputError};
+use crate::input::{self, Design, Source};
 use crate::model::{self, Prediction};
-use crate::template::{self, Design, Source};
 
 /// A design and the base build the study varies.
 pub struct Study {
@@ -89,7 +89,7 @@ impl Study {
     /// Loads and builds the base design (template, constant fragments,
     /// overrides).
     pub fn new(source: Source, fragments: Vec<Source>, sets: Vec<String>) -> Result<Study, Error> {
-        let design = template::load_with(&source, &fragments, &sets)?;
+        let design = input::load_with(&source, &fragments, &sets)?;
         let built = build(&design)?;
         Ok(Study {
             source,
@@ -127,7 +127,7 @@ impl Study {
                         return self.rebuild(values, full);
                     }
                 }
-                template::check(&d).map_err(vary_error)?;
+                input::check(&d).map_err(vary_error)?;
                 let mut derived = self.derived();
                 derived.actuator_length_mm = [
                     d.actuator.length_mm,
@@ -157,7 +157,7 @@ impl Study {
     fn rebuild(&self, values: &[(String, f64)], full: bool) -> Result<Prediction, Error> {
         let mut sets = self.sets.clone();
         sets.extend(values.iter().map(|(k, v)| format!("{k}={v}")));
-        let d = template::load_with(&self.source, &self.fragments, &sets).map_err(|e| match e {
+        let d = input::load_with(&self.source, &self.fragments, &sets).map_err(|e| match e {
             // The values varied here arrive as overrides; say so.
             InputError::Value {
                 mut at,
@@ -284,21 +284,74 @@ impl Solution {
     }
 }
 
+impl Study {
+    /// A sensible range to search `key` in when the user gives none: from
+    /// the threshold current to the stall current (or three times the
+    /// threshold) for the current, 20–500 mm for actuator lengths, half to
+    /// twice the design's value otherwise.
+    pub fn default_range(&self, key: &str) -> Result<(f64, f64), Error> {
+        let p = &self.built.prediction;
+        let needs_range = |why: &str| {
+            Error::Input(InputError::Value {
+                at: crate::error::Location {
+                    file: "--for".into(),
+                    line: None,
+                    column: None,
+                },
+                key: key.to_string(),
+                message: format!("{why}; give --range LO:HI"),
+            })
+        };
+        Ok(match key {
+            "supply.current_a" => {
+                let lo = p.i_min_a.unwrap_or(0.01) * (1.0 + 1e-6);
+                let hi = p
+                    .stall
+                    .as_ref()
+                    .and_then(|s| s.i_stall_a)
+                    .unwrap_or(lo * 3.0);
+                (lo, hi.max(lo * 1.01))
+            }
+            "actuator.length_mm" | "actuator.second_length_mm" => (20.0, 500.0),
+            _ => {
+                let base = lookup(&self.built, key)
+                    .ok_or_else(|| needs_range("not a numeric key of this design"))?;
+                if base == 0.0 {
+                    return Err(needs_range("its value is 0"));
+                }
+                let (a, b) = (base * 0.5, base * 2.0);
+                (a.min(b), a.max(b))
+            }
+        })
+    }
+}
+
+/// The numeric value of a dotted key in a built design's parameters.
+#[must_use]
+pub fn lookup(built: &Built, key: &str) -> Option<f64> {
+    let params = crate::export::json::parameters(built);
+    let mut v = &params;
+    for seg in key.split('.') {
+        v = v.get(seg)?;
+    }
+    v.as_f64()
+}
+
 /// A value a sweep or solve set that is out of range.
-fn vary_error((key, message): (String, String)) -> Error {
+fn vary_error(e: crate::error::Invalid) -> Error {
     Error::Input(InputError::Value {
         at: crate::error::Location {
             file: "--vary".into(),
             line: None,
             column: None,
         },
-        key,
-        message,
+        key: e.key,
+        message: e.message,
     })
 }
 
 fn check_value(key: &str, v: f64) -> Result<(), Error> {
-    template::check_range(key, v, 0.0, 20.0, "A").map_err(vary_error)
+    input::check_range(key, v, 0.0, 20.0, "A").map_err(vary_error)
 }
 
 /// A range to sweep: `KEY=FROM:TO:STEP`.

@@ -79,8 +79,8 @@ fn led_panel_has_49_sites_split_as_the_pattern_says() {
 
 #[test]
 fn bad_led_pattern_names_the_row() {
-    let src = cutfold::template::Source::from_file(&tpl("led-flasher")).unwrap();
-    let d = cutfold::template::load(&src, &["parts.panel.pattern=[\"1x2\"]".into()]).unwrap();
+    let src = cutfold::input::Source::from_file(&tpl("led-flasher")).unwrap();
+    let d = cutfold::input::load(&src, &["parts.panel.pattern=[\"1x2\"]".into()]).unwrap();
     let e = cutfold::build::build(&d).unwrap_err().to_string();
     assert!(
         e.contains("parts.panel.pattern[0]") && e.contains("'x'"),
@@ -180,8 +180,8 @@ proptest! {
             format!("parts.stab_top_left.width_mm={stab_w}"),
         ];
         let refs: Vec<&str> = sets.iter().map(|s| s.as_str()).collect();
-        let src = cutfold::template::Source::from_file(&tpl("swimmer")).unwrap();
-        let d = cutfold::template::load(&src, &sets).unwrap();
+        let src = cutfold::input::Source::from_file(&tpl("swimmer")).unwrap();
+        let d = cutfold::input::load(&src, &sets).unwrap();
         match cutfold::build::build(&d) {
             Ok(b) => {
                 let outlines = b.sheet.boundary_loops().iter().filter(|c| c.is_ccw()).count();

@@ -84,7 +84,7 @@ fn build_with_set_and_period_json() {
     assert!((v["period"]["t_osc_s"].as_f64().unwrap() - 3.066).abs() < 0.005);
     let o = cutfold(&["period", &t], dir.path());
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("T_osc = 4.255 s"), "{text}");
+    assert!(text.contains("predicted period 4.255 s"), "{text}");
     assert!(text.contains("constants used"), "{text}");
     assert!(text.contains("C_th = 0.02990"), "{text}");
 }
@@ -95,7 +95,7 @@ fn under_threshold_period_exits_one_and_says_why() {
     let o = cutfold(&["period", "--set", "supply.current_a=0.5"], dir.path());
     assert_eq!(o.status.code(), Some(1));
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("will NOT oscillate"), "{text}");
+    assert!(text.contains("WILL NOT OSCILLATE"), "{text}");
     assert!(text.contains("0.5389"), "{text}");
     // build still writes the sheet.
     let o = cutfold(

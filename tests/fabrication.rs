@@ -164,11 +164,11 @@ fn seeded_faults_are_caught_with_the_component() {
     let text = std::fs::read_to_string(tpl("oscillator"))
         .unwrap()
         .replace("parent = \"frame.left\"", "parent = \"frame.right\"");
-    let src = cutfold::template::Source {
+    let src = cutfold::input::Source {
         name: "t.toml".into(),
         text,
     };
-    let d = cutfold::template::load(&src, &[]).unwrap();
+    let d = cutfold::input::load(&src, &[]).unwrap();
     let e = cutfold::build::build(&d).unwrap_err().to_string();
     assert!(
         e.contains("contact_left.post") && e.contains("contact_right.post"),

@@ -1,7 +1,7 @@
 //! Property tests over the documented parameter ranges.
 
 use cutfold::build::build;
-use cutfold::template::{load, Source};
+use cutfold::input::{load, Source};
 use proptest::prelude::*;
 
 fn sets(v: &[(&str, f64)]) -> Vec<String> {

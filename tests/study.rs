@@ -1,7 +1,7 @@
 //! fit, sweep, solve and simulate: library and command line.
 
+use cutfold::input::Source;
 use cutfold::study::{Study, Vary};
-use cutfold::template::Source;
 use std::process::{Command, Output};
 
 fn cutfold(args: &[&str], dir: &std::path::Path) -> Output {
@@ -92,7 +92,7 @@ fn fit_from_the_command_line() {
         "current_a,period_s\n0.60,3.93\n0.63,3.15\n",
     )
     .unwrap();
-    let o = cutfold(&["fit", "m.csv", "--json", "-o", "o"], dir.path());
+    let o = cutfold(&["fit", "--data", "m.csv", "--json", "-o", "o"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
     assert!((v["c_th"].as_f64().unwrap() - 2.77e-2).abs() < 5e-5);
@@ -118,7 +118,7 @@ fn fit_rejects_bad_data_with_the_row() {
         ("current_a,period_s\n0,3\n0.63,3\n", "positive"),
     ] {
         std::fs::write(dir.path().join("m.csv"), text).unwrap();
-        let o = cutfold(&["fit", "m.csv", "-o", "o"], dir.path());
+        let o = cutfold(&["fit", "--data", "m.csv", "-o", "o"], dir.path());
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{text}: {err}");
         assert!(err.contains(expect), "{text}: {err}");

@@ -3,7 +3,8 @@
 //! state (the distance between its two anchors once folded) is derived from
 //! the folded net and read by the period model.
 
-use super::{check, Component, Context};
+use super::{check, ActuatorTie, Component, Context, Role};
+use crate::error::Invalid;
 use crate::compose::Part;
 use serde::{Deserialize, Serialize};
 
@@ -32,15 +33,29 @@ impl Default for ActuatorAnchors {
 impl Component for ActuatorAnchors {
     const KIND: &'static str = "actuator-anchors";
 
-    fn validate(&self, _ctx: &Context) -> Result<(), (String, String)> {
+    fn validate(&self, _ctx: &Context) -> Result<(), Invalid> {
         check("hole_diameter_mm", self.hole_diameter_mm, 0.3, 5.0, "mm")?;
         if self.spans.is_empty() || self.spans.len() > 2 {
-            return Err((
-                "spans".into(),
+            return Err(Invalid::new("spans",
                 format!("expected one or two actuators, found {}", self.spans.len()),
             ));
         }
         Ok(())
+    }
+
+    fn role(&self) -> Role {
+        Role {
+            actuators: self
+                .spans
+                .iter()
+                .map(|[from, to]| ActuatorTie {
+                    from: from.clone(),
+                    to: to.clone(),
+                    hole_diameter_mm: self.hole_diameter_mm,
+                })
+                .collect(),
+            ..Role::default()
+        }
     }
 
     /// Anchors add holes to other parts' faces; they have no faces of their

@@ -12,6 +12,7 @@
 //! ```
 
 use super::{check, Component, Context};
+use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
 use kurbo::Point;
@@ -51,7 +52,7 @@ impl Default for Agitator {
 impl Component for Agitator {
     const KIND: &'static str = "agitator";
 
-    fn validate(&self, _ctx: &Context) -> Result<(), (String, String)> {
+    fn validate(&self, _ctx: &Context) -> Result<(), Invalid> {
         check(
             "connector_width_mm",
             self.connector_width_mm,

@@ -21,9 +21,11 @@
 //!        +-------+
 //! ```
 
-use super::{check, Component, Context};
+use super::{check, BeamRole, Component, Context, Role};
+use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
+use crate::sheet::FaceRole;
 use kurbo::Point;
 use serde::{Deserialize, Serialize};
 
@@ -106,7 +108,7 @@ impl BeamFrame {
 impl Component for BeamFrame {
     const KIND: &'static str = "beam-frame";
 
-    fn validate(&self, ctx: &Context) -> Result<(), (String, String)> {
+    fn validate(&self, ctx: &Context) -> Result<(), Invalid> {
         check("span_mm", self.span_mm, 10.0, 200.0, "mm")?;
         check(
             "flat_length_mm",
@@ -134,8 +136,7 @@ impl Component for BeamFrame {
         check("wall_width_mm", self.wall_width_mm, 4.0, 100.0, "mm")?;
         check("wall_fold_deg", self.wall_fold_deg, 45.0, 135.0, "degrees")?;
         if !(1..=2).contains(&self.switches) {
-            return Err((
-                "switches".into(),
+            return Err(Invalid::new("switches",
                 format!("expected 1 or 2, found {}", self.switches),
             ));
         }
@@ -171,8 +172,7 @@ impl Component for BeamFrame {
         let min_len = self.wall_width_mm / 2.0 + 6.0;
         for (i, l) in ctx.actuator_length_mm.iter().enumerate() {
             if i < self.switches as usize && *l < min_len {
-                return Err((
-                    "actuator".into(),
+                return Err(Invalid::new("actuator",
                     format!(
                         "actuator {} is {l} mm; the frame needs at least {min_len} mm (half the wall width + 6 mm) to reach its contact",
                         i + 1
@@ -181,6 +181,18 @@ impl Component for BeamFrame {
             }
         }
         Ok(())
+    }
+
+    fn role(&self) -> Role {
+        Role {
+            beam: Some(BeamRole {
+                flat_length_mm: self.flat_length_mm,
+                width_mm: self.beam_width_mm,
+                switches: self.switches,
+                centre_height_mm: self.centre_height_mm(),
+            }),
+            ..Role::default()
+        }
     }
 
     fn build(&self, ctx: &Context) -> Part {
@@ -249,6 +261,7 @@ impl Component for BeamFrame {
         );
         let xw2 = -c - ww / 2.0;
         let wall2 = p.face("wall_2", Contour::rect(xw2, -s2 - wh, ww, wh));
+        p.role(wall2, FaceRole::FarClampWall);
         p.fold(
             [base, wall2],
             Point::new(xw2, -s2),
@@ -257,6 +270,7 @@ impl Component for BeamFrame {
         );
 
         let root = p.face("root_tab", Contour::rect(0.0, y0, c, y1 - y0));
+        p.role(root, FaceRole::BeamRootTab);
         // Folds flat onto wall 1's inner face: glue it there.
         p.fold(
             [wall1, root],
@@ -265,6 +279,7 @@ impl Component for BeamFrame {
             180.0,
         );
         let beam = p.face("beam", Contour::rect(c, y0, l0, y1 - y0));
+        p.role(beam, FaceRole::Beam);
         // The beam's bottom edge (nearest the base once folded).
         p.port(
             "beam_bottom",

@@ -15,6 +15,7 @@
 //! ```
 
 use super::{check, Component, Context};
+use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::{Contour, Vertex};
 use kurbo::Point;
@@ -63,7 +64,7 @@ impl Default for BiasedContact {
 impl Component for BiasedContact {
     const KIND: &'static str = "biased-contact";
 
-    fn validate(&self, ctx: &Context) -> Result<(), (String, String)> {
+    fn validate(&self, ctx: &Context) -> Result<(), Invalid> {
         let z = ctx.actuator_height_mm;
         let h = self.pad_mm / 2.0;
         check("pad_mm", self.pad_mm, 2.0, 50.0, "mm")?;
@@ -120,8 +121,7 @@ impl Component for BiasedContact {
         )?;
         check("bias_deg", self.bias_deg, 5.0, 90.0, "degrees")?;
         if !(1..=2).contains(&self.switch) {
-            return Err((
-                "switch".into(),
+            return Err(Invalid::new("switch",
                 format!("expected 1 or 2, found {}", self.switch),
             ));
         }

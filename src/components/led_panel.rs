@@ -8,7 +8,8 @@
 //! The pattern is data: one string per row, `1` and `2` for sites of each
 //! array, `.` for none; draw another figure by editing it.
 
-use super::{check, Component, Context};
+use super::{check, Component, Context, Role};
+use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
 use kurbo::Point;
@@ -98,10 +99,10 @@ impl LedPanel {
 impl Component for LedPanel {
     const KIND: &'static str = "led-panel";
 
-    fn validate(&self, _ctx: &Context) -> Result<(), (String, String)> {
+    fn validate(&self, _ctx: &Context) -> Result<(), Invalid> {
         for (i, row) in self.pattern.iter().enumerate() {
             if let Some(c) = row.chars().find(|c| !matches!(c, '1' | '2' | '.')) {
-                return Err((
+                return Err(Invalid::new(
                     format!("pattern[{i}]"),
                     format!("expected only `1`, `2` and `.`, found {c:?} in {row:?}"),
                 ));
@@ -109,8 +110,7 @@ impl Component for LedPanel {
         }
         let [a, b] = self.counts();
         if a == 0 || b == 0 {
-            return Err((
-                "pattern".into(),
+            return Err(Invalid::new("pattern",
                 format!(
                     "each array needs at least one site; found {a} in array 1 and {b} in array 2"
                 ),
@@ -134,6 +134,13 @@ impl Component for LedPanel {
         check("margin_mm", self.margin_mm, 1.0, 50.0, "mm")?;
         check("terminal_strip_mm", self.terminal_strip_mm, 4.0, 50.0, "mm")?;
         Ok(())
+    }
+
+    fn role(&self) -> Role {
+        Role {
+            led_sites: self.counts(),
+            ..Role::default()
+        }
     }
 
     fn build(&self, _ctx: &Context) -> Part {

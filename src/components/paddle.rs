@@ -15,6 +15,7 @@
 //! ```
 
 use super::{check, Component, Context};
+use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
 use kurbo::Point;
@@ -76,7 +77,7 @@ impl Paddle {
 impl Component for Paddle {
     const KIND: &'static str = "paddle";
 
-    fn validate(&self, _ctx: &Context) -> Result<(), (String, String)> {
+    fn validate(&self, _ctx: &Context) -> Result<(), Invalid> {
         check(
             "connector_width_mm",
             self.connector_width_mm,

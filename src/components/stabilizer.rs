@@ -11,6 +11,7 @@
 //! ```
 
 use super::{check, Component, Context};
+use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
 use kurbo::Point;
@@ -44,7 +45,7 @@ impl Default for Stabilizer {
 impl Component for Stabilizer {
     const KIND: &'static str = "stabilizer";
 
-    fn validate(&self, _ctx: &Context) -> Result<(), (String, String)> {
+    fn validate(&self, _ctx: &Context) -> Result<(), Invalid> {
         check("width_mm", self.width_mm, 4.0, 200.0, "mm")?;
         check("fin_mm", self.fin_mm, 2.0, 100.0, "mm")?;
         check("bumper_mm", self.bumper_mm, 0.0, 100.0, "mm")?;

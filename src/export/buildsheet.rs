@@ -56,26 +56,11 @@ pub fn to_string(built: &Built) -> String {
         let _ = writeln!(o, "{}\n", d.design.description);
     }
     let _ = writeln!(o, "## Prediction\n");
-    match p.t_osc_s {
-        Some(t) => {
-            let what = if built.inputs.switches == 1 {
-                "delay until the switch opens"
-            } else {
-                "period"
-            };
-            let _ = writeln!(
-                o,
-                "- {what}: **{t:.3} s** at {:.3} A ({} model, {} environment)",
-                p.current_a, p.model, d.environment.preset
-            );
-        }
-        None => {
-            let _ = writeln!(o, "- **will not oscillate** at {:.3} A:", p.current_a);
-            for r in &p.reasons {
-                let _ = writeln!(o, "  - {r}");
-            }
-        }
-    }
+    let _ = writeln!(
+        o,
+        "- {}",
+        crate::model::text::verdict(&built.inputs, p, "  - ")
+    );
     if let Some([a, b]) = p.half_periods_s {
         let _ = writeln!(
             o,

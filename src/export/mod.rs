@@ -102,8 +102,8 @@ pub struct Options {
     pub preview: bool,
     /// DXF version to write.
     pub dxf_version: dxf::Version,
-    /// Formats to write (see [`FORMATS`]); empty for all.
-    pub formats: Vec<String>,
+    /// Formats to write; empty for all.
+    pub formats: Vec<Format>,
 }
 
 impl Default for Options {
@@ -164,8 +164,64 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
     result.map_err(err)
 }
 
-/// Output formats, in the order they are written.
-pub const FORMATS: [&str; 7] = ["svg", "dxf", "fold", "json", "png", "obj", "md"];
+/// An output format of a build.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// SVG for laser and blade cutters and Inkscape.
+    Svg,
+    /// DXF for CAD and cutter software.
+    Dxf,
+    /// FOLD crease pattern (Origami Simulator, Rabbit Ear).
+    Fold,
+    /// JSON report.
+    Json,
+    /// PNG preview.
+    Png,
+    /// The folded shape (OBJ).
+    Obj,
+    /// Markdown build sheet.
+    Md,
+}
+
+impl Format {
+    /// Every format, in the order they are written.
+    pub const ALL: [Format; 7] = [
+        Format::Svg,
+        Format::Dxf,
+        Format::Fold,
+        Format::Json,
+        Format::Png,
+        Format::Obj,
+        Format::Md,
+    ];
+
+    /// The file extension.
+    #[must_use]
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Svg => "svg",
+            Format::Dxf => "dxf",
+            Format::Fold => "fold",
+            Format::Json => "json",
+            Format::Png => "png",
+            Format::Obj => "obj",
+            Format::Md => "md",
+        }
+    }
+}
+
+impl std::str::FromStr for Format {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Format, String> {
+        Format::ALL
+            .into_iter()
+            .find(|f| f.extension() == s.to_ascii_lowercase())
+            .ok_or_else(|| {
+                let all: Vec<&str> = Format::ALL.iter().map(|f| f.extension()).collect();
+                format!("expected one of {}, found {s:?}", all.join(", "))
+            })
+    }
+}
 
 /// Every output file of a build, as (file name, bytes): the cut plan for
 /// the profile, then each requested format (all when `formats` is empty).
@@ -184,22 +240,21 @@ pub fn render(
     opts: &Options,
 ) -> Result<Vec<(String, Vec<u8>)>, Error> {
     let stem = &built.design.design.name;
-    let want = |f: &str| opts.formats.is_empty() || opts.formats.iter().any(|x| x == f);
     let mut out = Vec::new();
-    for f in FORMATS {
-        if !want(f) {
+    for f in Format::ALL {
+        if !(opts.formats.is_empty() || opts.formats.contains(&f)) {
             continue;
         }
         let bytes = match f {
-            "svg" => svg::with_plan(built, plan, opts).into_bytes(),
-            "dxf" => dxf::plan_to_bytes(built, plan, opts.dxf_version)?,
-            "fold" => fold::to_string(built)?.into_bytes(),
-            "json" => json::to_string_with(built, plan, findings).into_bytes(),
-            "png" => png::with_plan(built, plan, opts)?,
-            "obj" => obj::to_string(built).into_bytes(),
-            _ => buildsheet::to_string(built).into_bytes(),
+            Format::Svg => svg::with_plan(built, plan, opts).into_bytes(),
+            Format::Dxf => dxf::plan_to_bytes(built, plan, opts.dxf_version)?,
+            Format::Fold => fold::to_string(built)?.into_bytes(),
+            Format::Json => json::to_string_with(built, plan, findings).into_bytes(),
+            Format::Png => png::with_plan(built, plan, opts)?,
+            Format::Obj => obj::to_string(built).into_bytes(),
+            Format::Md => buildsheet::to_string(built).into_bytes(),
         };
-        out.push((format!("{stem}.{f}"), bytes));
+        out.push((format!("{stem}.{}", f.extension()), bytes));
     }
     Ok(out)
 }

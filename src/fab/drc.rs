@@ -3,6 +3,7 @@
 //! stop a build, warnings go in the report.
 
 use super::Profile;
+use crate::error::Overlap;
 use crate::geom::{point_segment_distance, Contour};
 use crate::sheet::{EdgeKind, Sheet};
 use kurbo::Point;
@@ -33,6 +34,59 @@ pub struct Finding {
     pub at_mm: (f64, f64),
     /// What is wrong, with numbers.
     pub message: String,
+}
+
+impl Finding {
+    /// The finding for two faces that overlap in the flat layout.
+    #[must_use]
+    pub fn overlap(o: &Overlap) -> Finding {
+        Finding {
+            severity: Severity::Error,
+            rule: "overlap",
+            part: o.part().to_string(),
+            at_mm: o.at_mm,
+            message: o.to_string(),
+        }
+    }
+}
+
+/// The design-rule check found errors: the sheet must not be cut.
+#[derive(Clone, Debug, thiserror::Error)]
+#[error(
+    "{design}: the design-rule check found {} error(s) for the {profile} profile:\n  {}",
+    errors.len(),
+    errors.iter().map(ToString::to_string).collect::<Vec<_>>().join("\n  ")
+)]
+pub struct Failed {
+    /// Design name.
+    pub design: String,
+    /// Profile name.
+    pub profile: String,
+    /// The error findings.
+    pub errors: Vec<Finding>,
+}
+
+/// The cut plan and the findings when the sheet may be cut (warnings
+/// only), else the error findings.
+pub fn gate(
+    sheet: &Sheet,
+    profile: &Profile,
+    stock_mm: Option<(f64, f64)>,
+) -> Result<(super::Plan, Vec<Finding>), Failed> {
+    let (plan, findings) = check_all(sheet, profile, stock_mm);
+    let errors: Vec<Finding> = findings
+        .iter()
+        .filter(|f| f.severity == Severity::Error)
+        .cloned()
+        .collect();
+    match plan {
+        Some(plan) if errors.is_empty() => Ok((plan, findings)),
+        _ => Err(Failed {
+            design: sheet.design.clone(),
+            profile: profile.name.clone(),
+            errors,
+        }),
+    }
 }
 
 impl std::fmt::Display for Finding {
@@ -177,16 +231,8 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
             }
         }
     }
-    if let Err(e) = crate::compose::check_overlaps(&sheet.faces) {
-        if let crate::error::BuildError::Overlap { a, at, .. } = &e {
-            out.push(Finding {
-                severity: Severity::Error,
-                rule: "overlap",
-                part: a.split('.').next().unwrap_or("").to_string(),
-                at_mm: *at,
-                message: e.to_string(),
-            });
-        }
+    if let Some(o) = crate::compose::first_overlap(&sheet.faces) {
+        out.push(Finding::overlap(&o));
     }
     for h in &sheet.holes {
         let at = h.contour.bounding_box().center();

@@ -8,6 +8,7 @@ pub mod kerf;
 pub mod order;
 pub mod profile;
 
+pub use crate::error::FabError;
 use crate::geom::{Contour, Vertex};
 use crate::sheet::{EdgeKind, Label, Layer, Sheet};
 use kurbo::Point;
@@ -170,6 +171,24 @@ pub struct JobStats {
     pub job_time_s: f64,
 }
 
+impl std::ops::AddAssign<&JobStats> for JobStats {
+    /// Adds another job's totals (a panel's sheets); the profile is kept,
+    /// or taken from the other when this one has none yet.
+    fn add_assign(&mut self, o: &JobStats) {
+        if self.profile.is_empty() {
+            self.profile.clone_from(&o.profile);
+        }
+        self.cut_length_mm += o.cut_length_mm;
+        self.score_length_mm += o.score_length_mm;
+        self.engrave_length_mm += o.engrave_length_mm;
+        self.travel_length_mm += o.travel_length_mm;
+        self.travel_greedy_mm += o.travel_greedy_mm;
+        self.pierces += o.pierces;
+        self.closed_contours += o.closed_contours;
+        self.job_time_s += o.job_time_s;
+    }
+}
+
 /// The cut plan: paths in the order the tool runs them.
 #[derive(Clone, Debug)]
 pub struct Plan {
@@ -179,16 +198,6 @@ pub struct Plan {
     pub labels: Vec<Label>,
     /// Statistics.
     pub stats: JobStats,
-}
-
-/// A fabrication problem that stops the plan.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{part}: {message}")]
-pub struct FabError {
-    /// Part (component instance).
-    pub part: String,
-    /// What is wrong, with numbers.
-    pub message: String,
 }
 
 /// Dashes along a - b: `margin` uncut at both ends; valleys are even

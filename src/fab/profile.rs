@@ -5,7 +5,7 @@
 //! file with the same keys (`--profile my-laser.toml`); keys it leaves out
 //! take the `plain` values.
 
-use crate::error::{InputError, Location};
+use crate::error::{InputError, Invalid, Location};
 use crate::sheet::Layer;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -189,16 +189,16 @@ impl Profile {
                 BUILT_IN.join(", ")
             ),
         })?;
-        let src = crate::template::Source {
+        let src = crate::input::Source {
             name: name_or_path.to_string(),
             text,
         };
-        crate::template::read(&src, Profile::check)
+        crate::input::read(&src, Profile::check)
     }
 
-    /// Checks every value; the error is (key, message).
-    pub fn check(&self) -> Result<(), (String, String)> {
-        use crate::template::check_range as r;
+    /// Checks every value; the error names the key.
+    pub fn check(&self) -> Result<(), Invalid> {
+        use crate::input::check_range as r;
         r("stroke_mm", self.stroke_mm, 0.001, 2.0, "mm")?;
         r("kerf_mm", self.kerf_mm, 0.0, 2.0, "mm")?;
         r("min_feature_mm", self.min_feature_mm, 0.0, 20.0, "mm")?;
@@ -225,15 +225,15 @@ impl Profile {
         )?;
         r("hatch_mm", self.hatch_mm, 0.0, 50.0, "mm")?;
         if self.hatch_mm > 0.0 && self.hatch_mm < 0.05 {
-            return Err((
-                "hatch_mm".into(),
-                "expected 0 (off) or at least 0.05 mm".into(),
+            return Err(Invalid::new(
+                "hatch_mm",
+                "expected 0 (off) or at least 0.05 mm",
             ));
         }
         r("tab_mm", self.tab_mm, 0.05, 20.0, "mm")?;
         if self.tabs > 16 {
-            return Err((
-                "tabs".into(),
+            return Err(Invalid::new(
+                "tabs",
                 format!("expected 0 to 16, found {}", self.tabs),
             ));
         }
@@ -248,12 +248,12 @@ impl Profile {
         r("pierce_s", self.pierce_s, 0.0, 60.0, "s")?;
         for (k, v) in &self.colors {
             if !Layer::ALL.iter().any(|l| l.name() == k) {
-                return Err((format!("colors.{k}"), "not a layer name".into()));
+                return Err(Invalid::new(format!("colors.{k}"), "not a layer name"));
             }
             let ok =
                 v.len() == 7 && v.starts_with('#') && v[1..].chars().all(|c| c.is_ascii_hexdigit());
             if !ok {
-                return Err((
+                return Err(Invalid::new(
                     format!("colors.{k}"),
                     format!("expected #RRGGBB, found {v:?}"),
                 ));

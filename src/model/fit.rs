@@ -287,6 +287,50 @@ fn uncertainties(
     (ok(var_c), ok(var_l))
 }
 
+/// The model inputs with the fitted C_th, λ and cooling constant in place
+/// of the design's (scaled to each actuator's length).
+#[must_use]
+pub fn apply(inp: &Inputs, f: &Fit) -> Inputs {
+    let mut fitted = inp.clone();
+    let scale = fitted.actuators[0].length_mm / fitted.reference_length_mm;
+    for a in &mut fitted.actuators {
+        a.c_th_ws_per_c = f.c_th * scale;
+        a.lambda_w_per_c = f.lambda * scale;
+        a.tau_cool_s = f.tau_s;
+    }
+    fitted
+}
+
+/// The Eq. 2 period the fitted constants predict at `current_a`, s, for
+/// the fit curve: `None` below the threshold.
+#[must_use]
+pub fn curve(fitted: &Inputs, current_a: f64) -> Option<f64> {
+    let mut x = fitted.clone();
+    x.current_a = current_a;
+    super::predict_with(&x, false).t_osc_eq2_s
+}
+
+/// The fitted constants in words, as `cutfold fit` prints them.
+#[must_use]
+pub fn summary(f: &Fit) -> String {
+    let pm = |u: Option<f64>| {
+        u.map_or(" (no degrees of freedom)".to_string(), |u| {
+            format!(" ± {u:.3e}")
+        })
+    };
+    format!(
+        "fit of {} points (Eq. 2, other constants from the template):\n  C_th   = {:.4e} W·s/°C{}\n  lambda = {:.4e} W/°C{}\n  tau    = {:.4} s\n  R²     = {}; RMS residual {:.4} s",
+        f.points,
+        f.c_th,
+        pm(f.c_th_uncertainty),
+        f.lambda,
+        pm(f.lambda_uncertainty),
+        f.tau_s,
+        f.r2.map_or("n/a".to_string(), |r| format!("{r:.6}")),
+        f.rms_residual_s
+    )
+}
+
 /// The fitted constants as a template fragment (pass it back with
 /// `--constants FILE`, or paste it into a template).
 pub fn fragment(f: &Fit) -> String {
@@ -304,7 +348,7 @@ pub fn fragment(f: &Fit) -> String {
 mod tests {
     use super::*;
     use crate::build::build;
-    use crate::template::{load, Source};
+    use crate::input::{load, Source};
 
     fn inputs() -> Inputs {
         build(&load(&Source::reference(), &[]).unwrap())

@@ -8,9 +8,10 @@ pub mod beam;
 pub mod fit;
 pub mod simulate;
 
+pub mod text;
 pub mod thermal;
 
-use crate::template::Design;
+use crate::input::{Design, HeatModel, Preset};
 use beam::{snap_from_geometry, BeamGeometry};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -70,13 +71,13 @@ pub struct Inputs {
     /// Beam geometry used.
     pub beam: BeamGeometry,
     /// `eq2` or `leftover`.
-    pub heat_model: String,
+    pub heat_model: HeatModel,
     /// Cooling fraction f defining T_cool.
     pub cooling_fraction: f64,
     /// Snap duration added twice per period, s.
     pub snap_duration_s: f64,
     /// Environment preset name.
-    pub environment: String,
+    pub environment: Preset,
     /// Source of each input: `measured` (template), `geometry` (derived from
     /// the sheet), `default` (built-in constant), `template`.
     pub sources: BTreeMap<String, String>,
@@ -85,7 +86,7 @@ pub struct Inputs {
 /// λ of the `water` preset: the value that makes Eq. 2 give the measured
 /// 1.21 s at 1.58 A with the paper's other constants (C_th unchanged).
 pub fn water_lambda_w_per_c() -> f64 {
-    let a = crate::template::Actuator::default();
+    let a = crate::input::Actuator::default();
     let n = beam::measured::F_SNAP_N
         - a.stiffness_n_per_mm * (beam::measured::W_SNAP_MM - beam::measured::W_RISE_MM);
     let period = |lambda: f64| {
@@ -114,9 +115,9 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         sources.insert(k.to_string(), v.to_string());
     };
     let env = &design.environment;
-    let (c_th_ref, lambda_ref) = match env.preset.as_str() {
-        "water" => (paper::C_TH_WS_PER_C, water_lambda_w_per_c()),
-        _ => (paper::C_TH_WS_PER_C, paper::LAMBDA_W_PER_C),
+    let (c_th_ref, lambda_ref) = match env.preset {
+        Preset::Water => (paper::C_TH_WS_PER_C, water_lambda_w_per_c()),
+        Preset::ForcedAir | Preset::Custom => (paper::C_TH_WS_PER_C, paper::LAMBDA_W_PER_C),
     };
     let c_th_ref = match env.c_th_ws_per_c {
         Some(v) => {
@@ -218,10 +219,10 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         reference_length_mm: a.reference_length_mm,
         halves,
         beam: derived.beam,
-        heat_model: design.model.heat.clone(),
+        heat_model: design.model.heat,
         cooling_fraction: design.model.cooling_fraction,
         snap_duration_s: design.model.snap_duration_s,
-        environment: env.preset.clone(),
+        environment: env.preset,
         sources,
     }
 }
@@ -244,7 +245,7 @@ pub struct Stall {
 #[derive(Clone, Debug, Serialize)]
 pub struct Prediction {
     /// Heat model that gives `t_osc_s`.
-    pub model: String,
+    pub model: HeatModel,
     /// Supply current, A.
     pub current_a: f64,
     /// Predicted oscillation period, s (`None` when it does not oscillate;
@@ -380,7 +381,7 @@ pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
             "at {i:.3} A the released actuator does not cool below the threshold before the other one snaps (leftover-heat model has no steady state): heat accumulates until both stay taut"
         )
         };
-        if inp.heat_model == "leftover" {
+        if inp.heat_model == HeatModel::Leftover {
             limit = limit.or(Some("no-steady-state"));
             reasons.push(msg);
         } else {
@@ -393,9 +394,9 @@ pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     } else {
         0.0
     });
-    let halves_used = match inp.heat_model.as_str() {
-        "leftover" => steady.map(|(x, y)| [x, y]),
-        _ => eq2_halves,
+    let halves_used = match inp.heat_model {
+        HeatModel::Leftover => steady.map(|(x, y)| [x, y]),
+        HeatModel::Eq2 => eq2_halves,
     };
     let cooling_ok = match halves_used {
         Some([x, y]) if two => x.min(y) >= t_cool,
@@ -440,16 +441,16 @@ pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
         warnings.clear();
     }
     let t_osc = if oscillates {
-        match inp.heat_model.as_str() {
-            "leftover" => leftover,
-            _ => eq2,
+        match inp.heat_model {
+            HeatModel::Leftover => leftover,
+            HeatModel::Eq2 => eq2,
         }
     } else {
         None
     };
     let half_periods = if oscillates { halves_used } else { None };
     Prediction {
-        model: inp.heat_model.clone(),
+        model: inp.heat_model,
         current_a: i,
         t_osc_s: t_osc,
         half_periods_s: half_periods,

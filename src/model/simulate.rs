@@ -48,18 +48,37 @@ pub struct Simulation {
     pub dt_s: f64,
 }
 
+/// Most trace rows a simulation may write (duration / sample interval):
+/// about 100 MB of CSV.
+pub const MAX_TRACE_ROWS: usize = 2_000_000;
+/// Most integration steps a simulation may take (a few seconds of work).
+pub const MAX_STEPS: u64 = 100_000_000;
+
+/// The integration step for these inputs and sampling interval, s.
+#[must_use]
+pub fn time_step_s(inp: &Inputs, sample_dt_s: f64) -> f64 {
+    let tau_min = inp
+        .actuators
+        .iter()
+        .map(|a| a.tau_s().min(a.tau_cool_s))
+        .fold(f64::INFINITY, f64::min);
+    // 200 steps per time constant keep RK4's error far below 1e-6.
+    (tau_min / 200.0).min(sample_dt_s).max(1e-6)
+}
+
+/// Integration steps a run of `duration_s` takes.
+#[must_use]
+pub fn step_count(inp: &Inputs, duration_s: f64, sample_dt_s: f64) -> f64 {
+    (duration_s / time_step_s(inp, sample_dt_s)).ceil()
+}
+
 /// Runs the simulation for `duration_s` with output every `sample_dt_s`.
 pub fn simulate(inp: &Inputs, duration_s: f64, sample_dt_s: f64) -> Simulation {
     let [a1, a2] = inp.actuators;
     let acts = [a1, a2];
     let n = [inp.halves[0].n_n, inp.halves[1].n_n];
     let i2 = inp.current_a * inp.current_a;
-    let tau_min = acts
-        .iter()
-        .map(|a| a.tau_s().min(a.tau_cool_s))
-        .fold(f64::INFINITY, f64::min);
-    // 200 steps per time constant keep RK4's error far below 1e-6.
-    let dt = (tau_min / 200.0).min(sample_dt_s).max(1e-6);
+    let dt = time_step_s(inp, sample_dt_s);
     let deriv = |k: usize, theta: f64, heating: bool| {
         let a = &acts[k];
         if heating {
@@ -203,7 +222,7 @@ fn settle(periods: &[f64], ones: &[f64]) -> (Option<f64>, Option<f64>) {
 mod tests {
     use super::*;
     use crate::build::build;
-    use crate::template::{load, Source};
+    use crate::input::{load, Source};
 
     fn inputs(sets: &[&str]) -> Inputs {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();

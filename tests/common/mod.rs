@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use cutfold::build::{build, Built};
-use cutfold::template::{load, Source};
+use cutfold::input::{load, Source};
 
 /// Builds the reference oscillator with overrides.
 pub fn reference(sets: &[&str]) -> Built {

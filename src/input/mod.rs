@@ -1,0 +1,206 @@
+//! Input: design templates (TOML files that declare a design), `--set
+//! key=value` overrides and `--constants` fragments, the design schema and
+//! the range checks every layer above uses.
+//!
+//! Loading runs in one direction: text -> syntax check (with positions) ->
+//! table -> overrides -> typed [`Design`] (unknown keys are errors) -> range
+//! checks. Every error names the file, line:column where there is one, and the
+//! dotted key path.
+
+mod check;
+mod range;
+mod schema;
+mod set;
+mod source;
+
+pub use crate::error::Invalid;
+use crate::error::{InputError, Location};
+pub use check::check;
+pub use range::{check_range, range_message};
+pub use schema::*;
+pub use set::parse_set;
+use set::{insert_path, leaf_keys, merge};
+pub use source::{find_span, locate, parse, read, Source, REFERENCE_NAME, REFERENCE_TEMPLATE};
+
+/// Loads a template with `--set` overrides and checks every value.
+pub fn load(source: &Source, sets: &[String]) -> Result<Design, InputError> {
+    load_with(source, &[], sets)
+}
+
+/// Loads a template, merges constant fragments (`--constants FILE`, e.g.
+/// the output of `cutfold fit`) over it, then applies `--set` overrides.
+pub fn load_with(
+    source: &Source,
+    fragments: &[Source],
+    sets: &[String],
+) -> Result<Design, InputError> {
+    let mut merged = Vec::new();
+    for f in fragments {
+        merged.push(parse(f)?.1);
+    }
+    let (_, mut table) = parse(source)?;
+    for t in merged {
+        merge(&mut table, t);
+    }
+    let origins = Origins::new(source, fragments, sets)?;
+    for (key, arg) in &origins.sets {
+        let (_, value) = parse_set(arg)?;
+        insert_path(&mut table, key, value).map_err(|message| InputError::Value {
+            at: set_location(arg),
+            key: key.clone(),
+            message,
+        })?;
+    }
+    let error = |e: Invalid| InputError::Value {
+        at: origins.locate(&e.key),
+        key: e.key,
+        message: e.message,
+    };
+    finite(&toml::Value::Table(table.clone()), "").map_err(error)?;
+    let design: Design =
+        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+            error(Invalid::new(
+                e.path().to_string(),
+                e.inner().message().trim().to_string(),
+            ))
+        })?;
+    check(&design).map_err(error)?;
+    Ok(design)
+}
+
+/// Every float in the table is finite: NaN and ±inf are refused wherever
+/// they stand, before any range check can compare against them.
+fn finite(v: &toml::Value, key: &str) -> Result<(), Invalid> {
+    match v {
+        toml::Value::Float(f) if !f.is_finite() => Err(Invalid::new(
+            key,
+            format!("expected a finite number, found {f}"),
+        )),
+        toml::Value::Table(t) => t.iter().try_for_each(|(k, v)| {
+            let key = if key.is_empty() {
+                k.clone()
+            } else {
+                format!("{key}.{k}")
+            };
+            finite(v, &key)
+        }),
+        toml::Value::Array(a) => a
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, v)| finite(v, &format!("{key}[{i}]"))),
+        _ => Ok(()),
+    }
+}
+
+/// Where each value of a loaded design came from: the template, a
+/// `--constants` fragment or a `--set` override. Messages about a key name
+/// the place that gave it its value.
+#[derive(Clone, Debug)]
+pub struct Origins<'a> {
+    source: &'a Source,
+    fragments: Vec<(&'a Source, Vec<String>)>,
+    /// `(key, whole argument)` of each `--set`, in order.
+    sets: Vec<(String, String)>,
+}
+
+impl<'a> Origins<'a> {
+    /// The origins of a design loaded from `source`, `fragments` and
+    /// `sets` (as given to [`load_with`]).
+    pub fn new(
+        source: &'a Source,
+        fragments: &'a [Source],
+        sets: &[String],
+    ) -> Result<Origins<'a>, InputError> {
+        let mut frags = Vec::new();
+        for f in fragments {
+            let (_, t) = parse(f)?;
+            let mut keys = Vec::new();
+            leaf_keys(&t, "", &mut keys);
+            frags.push((f, keys));
+        }
+        let mut set_keys = Vec::new();
+        for arg in sets {
+            let (key, _) = parse_set(arg)?;
+            set_keys.push((key, arg.clone()));
+        }
+        Ok(Origins {
+            source,
+            fragments: frags,
+            sets: set_keys,
+        })
+    }
+
+    /// Origins when everything came from the template itself.
+    #[must_use]
+    pub fn template_only(source: &'a Source) -> Origins<'a> {
+        Origins {
+            source,
+            fragments: Vec::new(),
+            sets: Vec::new(),
+        }
+    }
+
+    /// The template's name as given (its path, or the built-in name).
+    #[must_use]
+    pub fn name(&self) -> &str {
+        &self.source.name
+    }
+
+    /// Where the value of `key` (a dotted path such as
+    /// `parts.frame.span_mm` or `joins[1].fold_deg`) came from: the last
+    /// `--set` that touches it, else the last fragment that holds it, else
+    /// its line and column in the template (the deepest part of the path
+    /// that exists there).
+    #[must_use]
+    pub fn locate(&self, key: &str) -> Location {
+        let touches = |s: &str| {
+            s == key || key.starts_with(&format!("{s}.")) || s.starts_with(&format!("{key}."))
+        };
+        if let Some((_, arg)) = self.sets.iter().rev().find(|(s, _)| touches(s)) {
+            return set_location(arg);
+        }
+        for (f, keys) in self.fragments.iter().rev() {
+            if keys.iter().any(|k| touches(k)) {
+                if let Ok(sp) = toml::de::DeTable::parse(&f.text) {
+                    return locate(f, find_span(&sp, key));
+                }
+            }
+        }
+        match toml::de::DeTable::parse(&self.source.text) {
+            Ok(spans) => locate(self.source, find_span(&spans, key)),
+            Err(_) => locate(self.source, None),
+        }
+    }
+}
+
+/// Builds a value error for `key` in `source`, located at its line and
+/// column (or in `--set` when one of `set_keys` set it).
+pub fn value_error(
+    source: &Source,
+    spans: &toml::Spanned<toml::de::DeTable<'_>>,
+    set_keys: &[String],
+    key: &str,
+    message: String,
+) -> InputError {
+    let from_set = set_keys.iter().any(|s| {
+        s == key || key.starts_with(&format!("{s}.")) || s.starts_with(&format!("{key}."))
+    });
+    let at = if from_set {
+        set_location(key)
+    } else {
+        locate(source, find_span(spans, key))
+    };
+    InputError::Value {
+        at,
+        key: key.to_string(),
+        message,
+    }
+}
+
+fn set_location(arg: &str) -> Location {
+    Location {
+        file: format!("--set {arg}"),
+        line: None,
+        column: None,
+    }
+}

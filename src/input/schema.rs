@@ -1,0 +1,275 @@
+//! The design schema: what a template may say, with units in every name
+//! and the paper's prototype as every default.
+
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// A whole design as declared by a template.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct Design {
+    /// Name and description.
+    pub design: DesignInfo,
+    /// Sheet material.
+    #[serde(default)]
+    pub material: Material,
+    /// Power supply.
+    #[serde(default)]
+    pub supply: Supply,
+    /// Cooling environment.
+    #[serde(default)]
+    pub environment: Environment,
+    /// CSCP actuator.
+    #[serde(default)]
+    pub actuator: Actuator,
+    /// Measured beam characteristics (override the geometry model).
+    #[serde(default)]
+    pub beam: BeamMeasured,
+    /// Period model options.
+    #[serde(default)]
+    pub model: ModelOptions,
+    /// Parts by instance name; each table has a `kind` and that component's
+    /// parameters.
+    #[serde(default)]
+    pub parts: BTreeMap<String, toml::Table>,
+    /// How parts join, in placement order.
+    #[serde(default)]
+    pub joins: Vec<JoinSpec>,
+}
+
+impl Design {
+    /// The built-in reference oscillator, as a value to edit from a design
+    /// script.
+    pub fn reference() -> Design {
+        super::load(&super::Source::reference(), &[]).expect("the built-in template is valid")
+    }
+
+    /// Appends a join: `child` (`part.port`) on `parent` with a fold.
+    pub fn join(&mut self, parent: &str, child: &str, fold_deg: f64, offset_mm: f64) {
+        self.joins.push(JoinSpec {
+            parent: parent.into(),
+            child: child.into(),
+            fold_deg,
+            offset_mm,
+        });
+    }
+}
+
+/// Design name and description.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DesignInfo {
+    /// Output file stem, e.g. `oscillator`.
+    pub name: String,
+    /// One line for people.
+    #[serde(default)]
+    pub description: String,
+}
+
+/// Sheet material.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    /// What to buy.
+    pub film: String,
+    /// Film thickness, mm.
+    pub thickness_mm: f64,
+    /// Young's modulus, MPa.
+    pub youngs_modulus_mpa: f64,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            film: "DuraLar polyester film".into(),
+            thickness_mm: 0.127,
+            youngs_modulus_mpa: 4000.0,
+        }
+    }
+}
+
+/// Constant-current supply.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Supply {
+    /// Supply current, A.
+    pub current_a: f64,
+}
+
+impl Default for Supply {
+    fn default() -> Self {
+        Supply { current_a: 0.60 }
+    }
+}
+
+/// Cooling constants to start from (`environment.preset`).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum Preset {
+    /// Forced air: the paper's fitted C_th and λ.
+    ForcedAir,
+    /// Under water: λ refitted to the paper's 1.21 s at 1.58 A.
+    Water,
+    /// The template gives C_th and λ itself.
+    Custom,
+}
+
+impl Preset {
+    /// The name a template uses.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::ForcedAir => "forced-air",
+            Preset::Water => "water",
+            Preset::Custom => "custom",
+        }
+    }
+}
+
+impl std::fmt::Display for Preset {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Heat model of the period prediction (`model.heat`).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum HeatModel {
+    /// The paper's Eq. 2: each pull starts at ambient.
+    Eq2,
+    /// Steady state: each pull starts with the heat left from the last.
+    Leftover,
+}
+
+impl HeatModel {
+    /// The name a template uses.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            HeatModel::Eq2 => "eq2",
+            HeatModel::Leftover => "leftover",
+        }
+    }
+}
+
+impl std::fmt::Display for HeatModel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Cooling environment of the actuators.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Environment {
+    /// Which cooling constants to start from.
+    pub preset: Preset,
+    /// Heat capacity C_th at the reference actuator length, W·s/°C
+    /// (required for `custom`, overrides the preset otherwise).
+    pub c_th_ws_per_c: Option<f64>,
+    /// Heat loss coefficient λ at the reference actuator length, W/°C.
+    pub lambda_w_per_c: Option<f64>,
+    /// Cooling time constant of a released actuator, s (default: C_th/λ).
+    pub cooling_time_constant_s: Option<f64>,
+}
+
+impl Default for Environment {
+    fn default() -> Self {
+        Environment {
+            preset: Preset::ForcedAir,
+            c_th_ws_per_c: None,
+            lambda_w_per_c: None,
+            cooling_time_constant_s: None,
+        }
+    }
+}
+
+/// The CSCP actuator (conductive super-coiled polymer).
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Actuator {
+    /// Length between tie points in the assembled state, mm. The layout
+    /// places the contacts so the anchors are this far apart.
+    pub length_mm: f64,
+    /// Length of switch 2's actuator when it differs (asymmetric
+    /// oscillator), mm.
+    pub second_length_mm: Option<f64>,
+    /// Length at which the constants below were measured, mm.
+    pub reference_length_mm: f64,
+    /// Electrical resistance at the reference length, Ω (scales with length).
+    pub resistance_ohm: f64,
+    /// Spring constant k at the reference length, N/mm (negative: tension
+    /// falls as it shortens; scales with 1/length).
+    pub stiffness_n_per_mm: f64,
+    /// Thermal force coefficient c_T, N/°C.
+    pub thermal_force_n_per_c: f64,
+}
+
+impl Default for Actuator {
+    fn default() -> Self {
+        Actuator {
+            length_mm: 69.0,
+            second_length_mm: None,
+            reference_length_mm: 69.0,
+            resistance_ohm: 3.8,
+            stiffness_n_per_mm: -0.28,
+            thermal_force_n_per_c: 1.6e-2,
+        }
+    }
+}
+
+/// Measured beam characteristics; any given here overrides the value the
+/// geometry model derives.
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct BeamMeasured {
+    /// Centre position of the arch apex before a pull, mm (negative).
+    pub w_rise_mm: Option<f64>,
+    /// Snap-through position, mm (negative: before flat).
+    pub w_snap_mm: Option<f64>,
+    /// Snap-back position, mm (positive, mirrored frame of switch 2).
+    pub w_snap_back_mm: Option<f64>,
+    /// Snap-through force, N.
+    pub f_snap_n: Option<f64>,
+    /// Snap-back force, N.
+    pub f_snap_back_n: Option<f64>,
+}
+
+/// Options of the period model.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelOptions {
+    /// How the heat an actuator keeps between pulls is treated.
+    pub heat: HeatModel,
+    /// Fraction of the threshold force below which a released actuator
+    /// counts as cooled (defines T_cool).
+    pub cooling_fraction: f64,
+    /// Duration of one snap, s, added twice per period.
+    pub snap_duration_s: f64,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        ModelOptions {
+            heat: HeatModel::Eq2,
+            cooling_fraction: 0.25,
+            snap_duration_s: 0.0,
+        }
+    }
+}
+
+/// One join: the child part's port on the parent's port, with a fold.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct JoinSpec {
+    /// `part.port` of the placed parent.
+    pub parent: String,
+    /// `part.port` of the part being placed.
+    pub child: String,
+    /// Fold angle, degrees; valley positive, mountain negative.
+    pub fold_deg: f64,
+    /// Shift along the parent port from centred, mm.
+    #[serde(default)]
+    pub offset_mm: f64,
+}
