@@ -82,13 +82,15 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         .collect();
     let (frame_name, beam) = match beams.as_slice() {
         [(n, b)] => (n.clone(), *b),
-        _ => return Err(BuildError::Parameter {
-            key: "parts".into(),
-            message: format!(
+        _ => {
+            return Err(BuildError::Parameter {
+                key: "parts".into(),
+                message: format!(
                 "a design needs exactly one part that holds the beam (kind beam-frame), found {}",
                 beams.len()
             ),
-        }),
+            })
+        }
     };
     let ctx = Context {
         actuator_length_mm: [a.length_mm, a.second_length_mm.unwrap_or(a.length_mm)],

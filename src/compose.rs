@@ -31,6 +31,7 @@ pub struct Port {
 
 impl Port {
     /// Edge length, mm.
+    #[must_use]
     pub fn length_mm(&self) -> f64 {
         self.a.distance(self.b)
     }
@@ -199,6 +200,7 @@ pub struct Assembly {
 
 impl Assembly {
     /// Starts an assembly with its root part, left where it was built.
+    #[must_use]
     pub fn new(name: &str, root: Part) -> Assembly {
         let n = root.faces.len();
         Assembly {
@@ -213,6 +215,7 @@ impl Assembly {
     }
 
     /// Names of the parts placed so far.
+    #[must_use]
     pub fn part_names(&self) -> Vec<&str> {
         self.placed.iter().map(|p| p.name.as_str()).collect()
     }
@@ -316,6 +319,7 @@ impl Assembly {
     }
 
     /// Sites of every placed part in sheet coordinates (`part.site`).
+    #[must_use]
     pub fn sites(&self) -> Vec<Site> {
         let mut out = Vec::new();
         for p in &self.placed {

@@ -21,12 +21,14 @@ pub struct Folded {
 }
 
 /// Lifts a flat point into 3D (z = 0).
+#[must_use]
 pub fn lift(p: Point) -> DVec3 {
     DVec3::new(p.x, p.y, 0.0)
 }
 
 impl Folded {
     /// Folds `sheet` along its fold angles.
+    #[must_use]
     pub fn fold(sheet: &Sheet) -> Folded {
         let n = sheet.faces.len();
         let mut transforms: Vec<Option<DAffine3>> = vec![None; n];
@@ -79,11 +81,13 @@ impl Folded {
     }
 
     /// Folded position of a flat point on face `face`, mm.
+    #[must_use]
     pub fn point(&self, face: usize, p: Point) -> DVec3 {
         self.transforms[face].transform_point3(lift(p))
     }
 
     /// Unit normal of face `face`'s top side in the folded state.
+    #[must_use]
     pub fn normal(&self, face: usize) -> DVec3 {
         self.transforms[face]
             .transform_vector3(DVec3::Z)

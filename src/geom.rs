@@ -51,11 +51,13 @@ pub struct Segment {
 
 impl Segment {
     /// Whether the segment is a straight line.
+    #[must_use]
     pub fn is_line(&self) -> bool {
         self.bulge.abs() < 1e-12
     }
 
     /// Length along the segment, mm.
+    #[must_use]
     pub fn length_mm(&self) -> f64 {
         let chord = self.a.distance(self.b);
         if self.is_line() {
@@ -67,6 +69,7 @@ impl Segment {
     }
 
     /// Arc centre and radius (mm); `None` for a straight segment.
+    #[must_use]
     pub fn arc_center_radius(&self) -> Option<(Point, f64)> {
         if self.is_line() {
             return None;
@@ -114,12 +117,14 @@ impl Segment {
 }
 
 /// Radius of an arc of chord `chord_mm` and bulge `bulge`, mm.
+#[must_use]
 pub fn arc_radius(chord_mm: f64, bulge: f64) -> f64 {
     chord_mm * (1.0 + bulge * bulge) / (4.0 * bulge.abs())
 }
 
 impl Contour {
     /// A contour through straight segments.
+    #[must_use]
     pub fn polygon(points: &[Point]) -> Contour {
         Contour {
             vertices: points.iter().map(|&p| Vertex { p, bulge: 0.0 }).collect(),
@@ -128,6 +133,7 @@ impl Contour {
 
     /// An axis-aligned rectangle, counter-clockwise, from its lower-left
     /// corner and size, mm.
+    #[must_use]
     pub fn rect(x0: f64, y0: f64, w: f64, h: f64) -> Contour {
         Contour::polygon(&[
             Point::new(x0, y0),
@@ -138,6 +144,7 @@ impl Contour {
     }
 
     /// A circle (two half-circle arcs), counter-clockwise, mm.
+    #[must_use]
     pub fn circle(center: Point, radius_mm: f64) -> Contour {
         Contour {
             vertices: vec![
@@ -155,6 +162,7 @@ impl Contour {
 
     /// A slot (stadium) between two centre points, of full width `width_mm`,
     /// counter-clockwise.
+    #[must_use]
     pub fn slot(a: Point, b: Point, width_mm: f64) -> Contour {
         let d = (b - a).normalize();
         let n = Vec2::new(-d.y, d.x) * (width_mm / 2.0);
@@ -195,6 +203,7 @@ impl Contour {
     }
 
     /// Signed area (positive = counter-clockwise), exact for arcs, mm².
+    #[must_use]
     pub fn signed_area_mm2(&self) -> f64 {
         self.segments()
             .map(|s| 0.5 * (s.a.x * s.b.y - s.b.x * s.a.y) + s.arc_segment_area())
@@ -202,21 +211,25 @@ impl Contour {
     }
 
     /// Unsigned area, mm².
+    #[must_use]
     pub fn area_mm2(&self) -> f64 {
         self.signed_area_mm2().abs()
     }
 
     /// Perimeter, exact for arcs, mm.
+    #[must_use]
     pub fn perimeter_mm(&self) -> f64 {
         self.segments().map(|s| s.length_mm()).sum()
     }
 
     /// Whether the vertices run counter-clockwise.
+    #[must_use]
     pub fn is_ccw(&self) -> bool {
         self.signed_area_mm2() > 0.0
     }
 
     /// The same contour run the other way round.
+    #[must_use]
     pub fn reversed(&self) -> Contour {
         let n = self.vertices.len();
         let mut out = Vec::with_capacity(n);
@@ -234,6 +247,7 @@ impl Contour {
 
     /// The contour moved by a rigid (orientation-preserving) transform.
     /// Bulges are unchanged by rotations and translations.
+    #[must_use]
     pub fn transformed(&self, t: Affine) -> Contour {
         Contour {
             vertices: self
@@ -248,6 +262,7 @@ impl Contour {
     }
 
     /// The contour as a closed kurbo path (arcs as cubic approximations).
+    #[must_use]
     pub fn to_bez_path(&self) -> BezPath {
         let mut path = BezPath::new();
         if let Some(first) = self.vertices.first() {
@@ -262,6 +277,7 @@ impl Contour {
 
     /// Points along the contour, arcs flattened to `tolerance_mm`; for
     /// boolean tests only, never for output.
+    #[must_use]
     pub fn flatten(&self, tolerance_mm: f64) -> Vec<Point> {
         let mut pts = Vec::new();
         kurbo::flatten(self.to_bez_path(), tolerance_mm, |el| match el {
@@ -275,11 +291,13 @@ impl Contour {
     }
 
     /// Bounding box, mm (arcs included exactly through kurbo).
+    #[must_use]
     pub fn bounding_box(&self) -> kurbo::Rect {
         self.to_bez_path().bounding_box()
     }
 
     /// Whether `p` lies strictly inside (non-zero winding).
+    #[must_use]
     pub fn contains(&self, p: Point) -> bool {
         self.to_bez_path().contains(p)
     }
@@ -305,6 +323,7 @@ impl Contour {
 }
 
 /// Distance from `p` to the segment `a`–`b`, mm.
+#[must_use]
 pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
     let ab = b - a;
     let len2 = ab.hypot2();
@@ -317,6 +336,7 @@ pub fn point_segment_distance(p: Point, a: Point, b: Point) -> f64 {
 
 /// Rounds a coordinate for keys and output so that float noise below a
 /// nanometre never changes a file, mm.
+#[must_use]
 pub fn snap(v: f64) -> f64 {
     let r = (v * 1e6).round() / 1e6;
     if r == 0.0 {
@@ -327,6 +347,7 @@ pub fn snap(v: f64) -> f64 {
 }
 
 /// A point's quantised key (nanometre grid) for matching shared vertices.
+#[must_use]
 pub fn point_key(p: Point) -> (i64, i64) {
     ((p.x * 1e6).round() as i64, (p.y * 1e6).round() as i64)
 }

@@ -3,20 +3,27 @@
 //! Parametric designs of origami-inspired, electronics-free robots turned
 //! into cutter-ready sheets, annotated with the predicted oscillation period.
 //!
-//! The data flows one way:
-//! [`template`] -> [`components`] -> [`compose`] (the net, [`sheet`]) ->
-//! [`folded`] state -> [`model`] -> [`export`].
+//! The data flows one way, one layer on the next (a test holds every
+//! module to it): [`input`] (templates, `--set`, range checks, the design
+//! schema) -> [`components`] (a registry of parametric parts) ->
+//! [`compose`] (the net, a [`sheet::Sheet`]) -> [`folded`] state ->
+//! [`model`] (the period) -> [`build`](mod@build) -> [`fab`] (kerf, folds, cut order,
+//! design-rule check) -> [`export`] (SVG, DXF, FOLD, PNG, OBJ, JSON, build
+//! sheet) -> [`panel`], [`study`] (sweep, solve) and [`plot`]. The library
+//! never prints; the `cutfold` command line does.
 //!
 //! ```
-//! use cutfold::{build, input};
-//! let design = input::load(&input::Source::reference(), &["supply.current_a=0.58".into()]).unwrap();
-//! let built = build::build(&design).unwrap();
+//! use cutfold::{build, Design};
+//! let mut design = Design::reference();
+//! design.supply.current_a = 0.58;
+//! let built = build(&design).unwrap();
 //! assert!(built.prediction.oscillates);
 //! let svg = cutfold::export::svg::to_string(&built, &Default::default());
 //! assert!(svg.contains("inkscape:label=\"CUT_OUTER\""));
 //! ```
 
 #![warn(missing_docs)]
+#![warn(clippy::print_stdout, clippy::print_stderr)]
 
 pub mod build;
 pub mod components;
@@ -33,4 +40,12 @@ pub mod plot;
 pub mod sheet;
 pub mod study;
 
-pub use error::Error;
+pub use build::{build, Built};
+pub use components::{Component, Context, Role};
+pub use error::{BuildError, Error, FabError, InputError, Invalid};
+pub use export::Options;
+pub use fab::drc::Finding;
+pub use fab::{Plan, Profile};
+pub use input::{load, load_with, Design, Source};
+pub use model::{Inputs, Prediction};
+pub use sheet::Sheet;

@@ -185,6 +185,7 @@ pub fn fit_svg(points: &[FitPoint], curve: &dyn Fn(f64) -> Option<f64>) -> Strin
 }
 
 /// Beam centre position over time.
+#[must_use]
 pub fn trace_svg(sim: &Simulation) -> String {
     fonts();
     let mut out = String::new();

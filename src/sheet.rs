@@ -41,6 +41,7 @@ impl Layer {
     ];
 
     /// Layer name as it appears in SVG and DXF.
+    #[must_use]
     pub fn name(self) -> &'static str {
         match self {
             Layer::CutInner => "CUT_INNER",
@@ -53,6 +54,7 @@ impl Layer {
     }
 
     /// Laser preset colour, `#RRGGBB`.
+    #[must_use]
     pub fn rgb(self) -> &'static str {
         match self {
             Layer::CutOuter => "#FF0000",
@@ -65,6 +67,7 @@ impl Layer {
     }
 
     /// AutoCAD colour index matching [`Layer::rgb`].
+    #[must_use]
     pub fn aci(self) -> u8 {
         match self {
             Layer::CutOuter => 1,
@@ -202,6 +205,7 @@ pub enum EdgeKind {
 
 impl Sheet {
     /// Bounding box of all faces, mm.
+    #[must_use]
     pub fn bounding_box(&self) -> kurbo::Rect {
         let mut it = self.faces.iter().map(|f| f.outline.bounding_box());
         let first = it.next().unwrap_or(kurbo::Rect::ZERO);
@@ -209,6 +213,7 @@ impl Sheet {
     }
 
     /// Classifies every face edge, in face order then edge order.
+    #[must_use]
     pub fn classify_edges(&self) -> Vec<(usize, Segment, EdgeKind)> {
         // Edge key: the ordered pair of end-point keys.
         type Key = ((i64, i64), (i64, i64));
@@ -245,12 +250,14 @@ impl Sheet {
     ///
     /// Loops that run counter-clockwise are outlines of a connected piece;
     /// clockwise loops are openings enclosed by faces (cut as inner contours).
+    #[must_use]
     pub fn boundary_loops(&self) -> Vec<Contour> {
         self.boundary_chains().into_iter().map(|(c, _)| c).collect()
     }
 
     /// Like [`Sheet::boundary_loops`], with whether each chain really closed
     /// (an open chain is a defect: edges that do not meet).
+    #[must_use]
     pub fn boundary_chains(&self) -> Vec<(Contour, bool)> {
         let edges: Vec<Segment> = self
             .classify_edges()
@@ -297,6 +304,7 @@ impl Sheet {
     }
 
     /// The sheet moved by a rigid transform (for placing copies on a panel).
+    #[must_use]
     pub fn transformed(&self, t: kurbo::Affine) -> Sheet {
         let tc = |c: &Contour| {
             let mut c = c.transformed(t);
@@ -333,12 +341,14 @@ impl Sheet {
     }
 
     /// Film area of the sheet: faces less holes, mm².
+    #[must_use]
     pub fn area_mm2(&self) -> f64 {
         self.faces.iter().map(|f| f.outline.area_mm2()).sum::<f64>()
             - self.holes.iter().map(|h| h.contour.area_mm2()).sum::<f64>()
     }
 
     /// Index of the face of part `part` that has `role`.
+    #[must_use]
     pub fn face_with_role(&self, part: &str, role: FaceRole) -> Option<usize> {
         self.faces
             .iter()
@@ -346,6 +356,7 @@ impl Sheet {
     }
 
     /// Index of face `name` of part `part`.
+    #[must_use]
     pub fn face_index(&self, part: &str, name: &str) -> Option<usize> {
         self.faces
             .iter()
@@ -353,6 +364,7 @@ impl Sheet {
     }
 
     /// A named site.
+    #[must_use]
     pub fn site(&self, name: &str) -> Option<&Site> {
         self.sites.iter().find(|s| s.name == name)
     }

@@ -120,7 +120,7 @@ fn perforations_are_real_dashes_short_of_the_ends() {
     let dashes: Vec<&fab::Item> = plan
         .items
         .iter()
-        .filter(|i| i.what == "perforation")
+        .filter(|i| i.what == cutfold::fab::What::Perforation)
         .collect();
     assert!(dashes.len() > 20);
     for fold in &b.sheet.folds {
@@ -214,7 +214,7 @@ fn seeded_faults_are_caught_with_the_component() {
     let it = plan
         .items
         .iter_mut()
-        .find(|i| i.what == "hole:pass")
+        .find(|i| i.what == cutfold::fab::What::Hole("pass".into()))
         .unwrap();
     it.path.closed = false;
     let f = drc::check_plan(&plan, &Profile::default());
@@ -462,7 +462,9 @@ fn every_profile_and_format_reads_back() {
         if *p == "blade" {
             let plan = fab::plan(&b.sheet, &opts.profile).unwrap();
             assert!(
-                plan.items.iter().any(|i| i.what == "hatch"),
+                plan.items
+                    .iter()
+                    .any(|i| i.what == cutfold::fab::What::Hatch),
                 "blade hatches engrave zones"
             );
         }

@@ -2,7 +2,7 @@
 
 use super::args::SimulateArgs;
 use super::{load, print_json, verdict, write, Fail};
-use cutfold::export::table;
+use cutfold::study::table;
 
 /// Simulates, writes the trace and its plot, prints the periods found.
 pub fn run(args: &SimulateArgs) -> Result<u8, Fail> {

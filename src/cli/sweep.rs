@@ -2,7 +2,7 @@
 
 use super::args::SweepArgs;
 use super::{exit, print_json, study, write, Fail};
-use cutfold::export::table;
+use cutfold::study::table;
 use cutfold::study::{sweep, Row, Vary};
 
 /// Sweeps, writes CSV, JSON and the plot, and prints the oscillating range.

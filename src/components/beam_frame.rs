@@ -87,12 +87,14 @@ impl Default for BeamFrame {
 
 impl BeamFrame {
     /// Height of the beam centre above the base once folded, mm.
+    #[must_use]
     pub fn centre_height_mm(&self) -> f64 {
         self.beam_gap_mm + self.beam_width_mm / 2.0
     }
 
     /// Base extent along x, mm: (left edge, right edge). The beam's plane
     /// is at x = -clamp_tab_mm; each contact sits one actuator length away.
+    #[must_use]
     pub fn base_extent_mm(&self, ctx: &Context) -> (f64, f64) {
         let xb = -self.clamp_tab_mm;
         let right = xb + ctx.actuator_length_mm[0];

@@ -67,6 +67,7 @@ impl Default for LedPanel {
 
 impl LedPanel {
     /// Sites of array 1 and array 2.
+    #[must_use]
     pub fn counts(&self) -> [usize; 2] {
         let n = |c: char| {
             self.pattern
@@ -86,6 +87,7 @@ impl LedPanel {
     }
 
     /// Panel size, mm (width, height).
+    #[must_use]
     pub fn size_mm(&self) -> (f64, f64) {
         (
             self.cols() as f64 * self.pitch_mm + 2.0 * self.margin_mm,

@@ -4,7 +4,7 @@
 //!
 //! A template's `[parts.NAME]` table names the component by `kind`; the rest
 //! of the table are that component's parameters. A new component is one
-//! file plus one line in the [`registry!`] list at the bottom of this file:
+//! file plus one line in the `registry!` list at the bottom of this file:
 //! what a part is to the device (the beam it holds, the actuators it ties,
 //! the LEDs it carries) it says through [`Component::role`], so the build
 //! never asks for a component by name.

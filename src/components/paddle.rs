@@ -64,11 +64,13 @@ impl Default for Paddle {
 
 impl Paddle {
     /// Flat length from the hinge to the foot's end, mm.
+    #[must_use]
     pub fn flat_length_mm(&self) -> f64 {
         2.0 * self.connector_segment_mm + self.blade_length_mm + self.foot_length_mm
     }
 
     /// Flat width including fences, mm.
+    #[must_use]
     pub fn flat_width_mm(&self) -> f64 {
         self.blade_width_mm + 2.0 * self.fence_mm
     }

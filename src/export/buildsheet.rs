@@ -45,6 +45,7 @@ fn folds_in_order(built: &Built) -> Vec<usize> {
 }
 
 /// The build sheet's Markdown text.
+#[must_use]
 pub fn to_string(built: &Built) -> String {
     let d = &built.design;
     let p = &built.prediction;

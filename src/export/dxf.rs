@@ -73,6 +73,7 @@ fn polyline(page: &Page, p: &FabPath) -> LwPolyline {
 }
 
 /// Builds the R2000 drawing of a plan.
+#[must_use]
 pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
     let page = Page::of(built);
     let mut d = Drawing::new();
@@ -159,6 +160,7 @@ pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
 /// R2000 subclass markers that strict readers reject and drops
 /// LWPOLYLINEs. R12 has no LWPOLYLINE, so contours are POLYLINE / VERTEX /
 /// SEQEND with bulges; no handles (`$HANDLING` 0), as R12 allows.
+#[must_use]
 pub fn r12(built: &Built, plan: &Plan) -> String {
     let page = Page::of(built);
     let mut o = String::new();
@@ -298,6 +300,7 @@ pub fn r12(built: &Built, plan: &Plan) -> String {
 /// which the crate's API cannot express; and local creation/update dates,
 /// which it converts through the machine's time-zone history. Works on (group code, value) line pairs, so it never
 /// touches a value that merely looks like a code.
+#[must_use]
 pub fn fix_tables(text: &str) -> String {
     let nl = if text.contains("\r\n") { "\r\n" } else { "\n" };
     let lines: Vec<&str> = text.split(nl).collect();

@@ -10,6 +10,7 @@ use crate::fab::Plan;
 use serde_json::{json, Value};
 
 /// The report as a JSON value, with the plain profile's plan.
+#[must_use]
 pub fn report(built: &Built) -> Value {
     let plain = crate::fab::Profile::default();
     let plan = crate::fab::plan_or_plain(&built.sheet, &plain);
@@ -19,6 +20,7 @@ pub fn report(built: &Built) -> Value {
 
 /// Every template value and every part parameter with its defaults filled
 /// in, as JSON.
+#[must_use]
 pub fn parameters(built: &Built) -> Value {
     let mut parameters = serde_json::to_value(&built.design).unwrap_or(Value::Null);
     if let Value::Object(m) = &mut parameters {
@@ -32,6 +34,7 @@ pub fn parameters(built: &Built) -> Value {
 
 /// The report for a plan (profile, job statistics) and its design-rule
 /// findings.
+#[must_use]
 pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
     let page = Page::of(built);
     let p = &built.prediction;
@@ -68,6 +71,7 @@ pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
 }
 
 /// The report as pretty-printed text with a final newline.
+#[must_use]
 pub fn to_string(built: &Built) -> String {
     let mut s = serde_json::to_string_pretty(&report(built)).unwrap_or_default();
     s.push('\n');
@@ -75,6 +79,7 @@ pub fn to_string(built: &Built) -> String {
 }
 
 /// The report for a plan and its findings, as text.
+#[must_use]
 pub fn to_string_with(built: &Built, plan: &Plan, findings: &[Finding]) -> String {
     let mut s =
         serde_json::to_string_pretty(&report_with(built, plan, findings)).unwrap_or_default();
@@ -84,6 +89,7 @@ pub fn to_string_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Strin
 
 /// The compact text embedded in the SVG `<metadata>`: design, tool,
 /// prediction and parameters.
+#[must_use]
 pub fn metadata_string(built: &Built, plan: &Plan) -> String {
     let r = report_with(built, plan, &[]);
     let keep = json!({

@@ -12,11 +12,9 @@ pub mod json;
 pub mod obj;
 pub mod png;
 pub mod svg;
-pub mod table;
 
 use crate::build::Built;
 use crate::error::Error;
-use crate::sheet::Layer;
 use kurbo::{Point, Rect};
 use std::path::{Path, PathBuf};
 
@@ -32,11 +30,13 @@ pub struct Page {
 
 impl Page {
     /// The page that holds every face, hole, mark and label of `built`.
+    #[must_use]
     pub fn of(built: &Built) -> Page {
         Page::of_sheet(&built.sheet)
     }
 
     /// The page that holds every face, hole, mark and label of `s`.
+    #[must_use]
     pub fn of_sheet(s: &crate::sheet::Sheet) -> Page {
         let mut r = s.bounding_box();
         for l in &s.labels {
@@ -54,22 +54,26 @@ impl Page {
     }
 
     /// Page width, mm.
+    #[must_use]
     pub fn width_mm(&self) -> f64 {
         self.rect.width()
     }
 
     /// Page height, mm.
+    #[must_use]
     pub fn height_mm(&self) -> f64 {
         self.rect.height()
     }
 
     /// A sheet point in page coordinates, y-up (DXF), mm.
+    #[must_use]
     pub fn to_page(&self, p: Point) -> Point {
         Point::new(p.x - self.rect.x0, p.y - self.rect.y0)
     }
 }
 
 /// Rough extent of a label (0.6 em per character), mm.
+#[must_use]
 pub fn label_box(l: &crate::sheet::Label) -> Rect {
     let w = l.text.chars().count() as f64 * l.height_mm * 0.6;
     Rect::new(
@@ -82,6 +86,7 @@ pub fn label_box(l: &crate::sheet::Label) -> Rect {
 
 /// Formats a length for text formats: at most 4 decimals, no trailing
 /// zeros, never `-0`.
+#[must_use]
 pub fn num(v: f64) -> String {
     let s = format!("{:.4}", v);
     let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
@@ -119,6 +124,7 @@ impl Default for Options {
 
 impl Options {
     /// Stroke width, mm: the profile's, at least 0.25 mm in previews.
+    #[must_use]
     pub fn stroke_mm(&self) -> f64 {
         if self.preview {
             self.profile.stroke_mm.max(0.25)
@@ -128,17 +134,9 @@ impl Options {
     }
 }
 
-/// Layers in document order: everything that marks the part (engrave,
-/// folds) before anything that frees it, inner cuts before the outline,
-/// information last.
-pub const DOCUMENT_ORDER: [Layer; 6] = [
-    Layer::Engrave,
-    Layer::FoldMountain,
-    Layer::FoldValley,
-    Layer::CutInner,
-    Layer::CutOuter,
-    Layer::Annotate,
-];
+/// Layers in document order: the cut plan's order (see
+/// [`crate::fab::LAYER_ORDER`]).
+pub use crate::fab::LAYER_ORDER as DOCUMENT_ORDER;
 
 /// Writes `bytes` to `path` through a temporary file in the same folder
 /// and a rename, so a failed run never leaves a half-written file.

@@ -10,6 +10,7 @@ use std::fmt::Write;
 pub const TOLERANCE_MM: f64 = 0.05;
 
 /// The OBJ text.
+#[must_use]
 pub fn to_string(built: &Built) -> String {
     let mut s = String::new();
     let _ = writeln!(

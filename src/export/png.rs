@@ -13,6 +13,7 @@ pub const PX_PER_MM: f32 = 8.0;
 
 /// The usvg options every preview and read-back uses: only the embedded
 /// font, so results do not depend on the machine.
+#[must_use]
 pub fn usvg_options() -> usvg::Options<'static> {
     let mut db = usvg::fontdb::Database::new();
     db.load_font_data(dejavu::sans::regular().to_vec());

@@ -107,6 +107,7 @@ fn text(l: &crate::sheet::Label, f: &Flip, opts: &Options) -> Text {
 /// A plan that cannot be made (a hole smaller than the kerf) is a
 /// design-rule error the command line reports before writing; here the
 /// design is drawn as it is.
+#[must_use]
 pub fn to_string(built: &Built, opts: &Options) -> String {
     with_plan(
         built,
@@ -116,6 +117,7 @@ pub fn to_string(built: &Built, opts: &Options) -> String {
 }
 
 /// The sheet of `built` drawn from a cut plan.
+#[must_use]
 pub fn with_plan(built: &Built, plan: &Plan, opts: &Options) -> String {
     let title = format!(
         "{} - cutfold {}",
@@ -133,12 +135,14 @@ pub fn with_plan(built: &Built, plan: &Plan, opts: &Options) -> String {
 }
 
 /// Any sheet as an SVG document, with a title and metadata text.
+#[must_use]
 pub fn sheet_to_string(sheet: &Sheet, title: &str, metadata: &str, opts: &Options) -> String {
     let plan = crate::fab::plan_or_plain(sheet, &opts.profile);
     render(&plan, Page::of_sheet(sheet), title, metadata, opts)
 }
 
 /// Draws a plan on a page.
+#[must_use]
 pub fn render(plan: &Plan, mut page: Page, title: &str, metadata: &str, opts: &Options) -> String {
     if opts.preview {
         page.rect.y0 -= LEGEND_MM;
@@ -166,8 +170,8 @@ pub fn render(plan: &Plan, mut page: Page, title: &str, metadata: &str, opts: &O
                     path = path.set("stroke-opacity", num((a.abs() / 180.0).clamp(0.0, 1.0)));
                 }
             }
-            if it.what.starts_with("hole:") || it.what.starts_with("mark:") {
-                path = path.set("class", it.what.split(':').nth(1).unwrap_or("").to_string());
+            if let Some(name) = it.what.name() {
+                path = path.set("class", name.to_string());
             }
             g = g.add(path);
         }

@@ -2,7 +2,7 @@
 //! hand. Each finding names the component and a location in mm; errors
 //! stop a build, warnings go in the report.
 
-use super::Profile;
+use super::{Profile, What};
 use crate::error::Overlap;
 use crate::geom::{point_segment_distance, Contour};
 use crate::sheet::{EdgeKind, Sheet};
@@ -186,6 +186,7 @@ fn hole_width(c: &Contour) -> f64 {
 
 /// Runs every rule on a sheet for a profile; `stock_mm` is the stock sheet
 /// size when known.
+#[must_use]
 pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> Vec<Finding> {
     let mut out = Vec::new();
     let root = sheet
@@ -364,6 +365,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
 /// Every check for a sheet under a profile, and the cut plan when it can
 /// be made (a plan that cannot, such as a hole smaller than the kerf, is
 /// itself an error finding).
+#[must_use]
 pub fn check_all(
     sheet: &Sheet,
     profile: &Profile,
@@ -390,12 +392,13 @@ pub fn check_all(
 
 /// Checks a cut plan: every cut contour that should close does (holding
 /// tabs and perforations are open on purpose).
+#[must_use]
 pub fn check_plan(plan: &super::Plan, profile: &Profile) -> Vec<Finding> {
     let mut out = Vec::new();
     for it in &plan.items {
-        let must_close = it.what == "opening"
-            || it.what.starts_with("hole:")
-            || (it.what == "outline" && profile.tabs == 0);
+        // An outline with holding tabs is cut open on purpose.
+        let must_close =
+            it.what.frees_material() && !(it.what == What::Outline && profile.tabs > 0);
         if must_close && !it.path.closed && it.path.start().distance(it.path.end()) > 1e-6 {
             let p = it.path.start();
             out.push(Finding {

@@ -40,6 +40,7 @@ pub struct FabPath {
 
 impl FabPath {
     /// A closed path from a contour.
+    #[must_use]
     pub fn closed(c: Contour) -> FabPath {
         FabPath {
             vertices: c.vertices,
@@ -48,6 +49,7 @@ impl FabPath {
     }
 
     /// An open straight path.
+    #[must_use]
     pub fn line(a: Point, b: Point) -> FabPath {
         FabPath {
             vertices: vec![Vertex { p: a, bulge: 0.0 }, Vertex { p: b, bulge: 0.0 }],
@@ -56,16 +58,19 @@ impl FabPath {
     }
 
     /// Whether it is one open straight segment (a LINE in DXF).
+    #[must_use]
     pub fn is_straight_line(&self) -> bool {
         !self.closed && self.vertices.len() == 2 && self.vertices[0].bulge == 0.0
     }
 
     /// Where the tool enters.
+    #[must_use]
     pub fn start(&self) -> Point {
         self.vertices[0].p
     }
 
     /// Where the tool leaves.
+    #[must_use]
     pub fn end(&self) -> Point {
         if self.closed {
             self.vertices[0].p
@@ -75,6 +80,7 @@ impl FabPath {
     }
 
     /// Length, mm (exact for arcs).
+    #[must_use]
     pub fn length_mm(&self) -> f64 {
         let n = self.vertices.len();
         let segs = if self.closed { n } else { n.saturating_sub(1) };
@@ -91,6 +97,7 @@ impl FabPath {
     }
 
     /// The same path run the other way.
+    #[must_use]
     pub fn reversed(&self) -> FabPath {
         if self.closed {
             return FabPath::closed(
@@ -120,6 +127,7 @@ impl FabPath {
     }
 
     /// A closed path started at vertex `k`.
+    #[must_use]
     pub fn rotated(&self, k: usize) -> FabPath {
         let mut v = self.vertices.clone();
         v.rotate_left(k);
@@ -129,6 +137,68 @@ impl FabPath {
         }
     }
 }
+
+/// What a path of the plan is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum What {
+    /// A part's outer outline (counter-clockwise in the net).
+    Outline,
+    /// An opening in the sheet's outline (a clockwise boundary loop).
+    Opening,
+    /// A named hole of a part.
+    Hole(String),
+    /// A fold drawn as a line or scored.
+    Fold,
+    /// One dash of a perforated fold.
+    Perforation,
+    /// A named engrave zone's outline.
+    Mark(String),
+    /// A hatch line inside an engrave zone.
+    Hatch,
+}
+
+impl What {
+    /// The feature's name when it has one (holes and marks).
+    #[must_use]
+    pub fn name(&self) -> Option<&str> {
+        match self {
+            What::Hole(n) | What::Mark(n) => Some(n),
+            _ => None,
+        }
+    }
+
+    /// Whether the path must come out closed (a cut that frees material).
+    #[must_use]
+    pub fn frees_material(&self) -> bool {
+        matches!(self, What::Outline | What::Opening | What::Hole(_))
+    }
+}
+
+impl std::fmt::Display for What {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            What::Outline => f.write_str("outline"),
+            What::Opening => f.write_str("opening"),
+            What::Hole(n) => write!(f, "hole {n}"),
+            What::Fold => f.write_str("fold"),
+            What::Perforation => f.write_str("perforation"),
+            What::Mark(n) => write!(f, "mark {n}"),
+            What::Hatch => f.write_str("hatch"),
+        }
+    }
+}
+
+/// Layers in document and cutting order: everything that marks the part
+/// (engrave, folds) before anything that frees it, inner cuts before the
+/// outline, information last.
+pub const LAYER_ORDER: [Layer; 6] = [
+    Layer::Engrave,
+    Layer::FoldMountain,
+    Layer::FoldValley,
+    Layer::CutInner,
+    Layer::CutOuter,
+    Layer::Annotate,
+];
 
 /// One path of the plan.
 #[derive(Clone, Debug)]
@@ -141,9 +211,8 @@ pub struct Item {
     pub path: FabPath,
     /// Part it belongs to.
     pub part: String,
-    /// What it is: `outline`, `opening`, `hole:<name>`, `fold`,
-    /// `perforation`, `mark:<name>`, `hatch`, `tab-gap`.
-    pub what: String,
+    /// What it is.
+    pub what: What,
     /// Fold angle for fold lines and perforations, degrees.
     pub fold_deg: Option<f64>,
 }
@@ -202,6 +271,7 @@ pub struct Plan {
 
 /// Dashes along a - b: `margin` uncut at both ends; valleys are even
 /// dashes, mountains alternate long and short dashes so they read apart.
+#[must_use]
 pub fn perforation(a: Point, b: Point, profile: &Profile, mountain: bool) -> Vec<(Point, Point)> {
     let len = a.distance(b);
     let m = profile.perforation_margin_mm;
@@ -243,6 +313,7 @@ pub fn perforation(a: Point, b: Point, profile: &Profile, mountain: bool) -> Vec
 
 /// Straight hatch lines inside a closed zone, `spacing` apart at 45°
 /// (lyon's hatcher), snapped to 1 µm.
+#[must_use]
 pub fn hatch(zone: &Contour, spacing: f64) -> Vec<(Point, Point)> {
     use lyon_algorithms::hatching::{
         HatchSegment, Hatcher, HatchingOptions, RegularHatchingPattern,
@@ -345,6 +416,7 @@ pub fn plan(sheet: &Sheet, profile: &Profile) -> Result<Plan, FabError> {
 /// The plan for `profile`, or, when that one cannot be made (a hole smaller
 /// than the kerf), the plain profile's plan, which always can: with no kerf
 /// and no tabs every contour is used as drawn.
+#[must_use]
 pub fn plan_or_plain(sheet: &Sheet, profile: &Profile) -> Plan {
     plan(sheet, profile)
         .or_else(|_| plan(sheet, &Profile::default()))
@@ -364,7 +436,11 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
         let loops = sheet.boundary_loops();
         for c in &loops {
             // Boundary loops run with the material on their left.
-            let what = if c.is_ccw() { "outline" } else { "opening" };
+            let what = if c.is_ccw() {
+                What::Outline
+            } else {
+                What::Opening
+            };
             let layer = if c.is_ccw() {
                 Layer::CutOuter
             } else {
@@ -393,7 +469,7 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
                     op: Op::Cut,
                     path,
                     part: part.clone(),
-                    what: what.into(),
+                    what: what.clone(),
                     fold_deg: None,
                 });
             }
@@ -420,7 +496,7 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
                 op: Op::Cut,
                 path: FabPath::closed(moved),
                 part: h.part.clone(),
-                what: format!("hole:{}", h.name),
+                what: What::Hole(h.name.clone()),
                 fold_deg: None,
             });
         }
@@ -445,7 +521,7 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
                     },
                     path: FabPath::line(fold.a, fold.b),
                     part: fold.part.clone(),
-                    what: "fold".into(),
+                    what: What::Fold,
                     fold_deg: Some(fold.angle_deg),
                 }),
                 FoldStyle::Perforate => {
@@ -455,7 +531,7 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
                             op: Op::Cut,
                             path: FabPath::line(a, b),
                             part: fold.part.clone(),
-                            what: "perforation".into(),
+                            what: What::Perforation,
                             fold_deg: Some(fold.angle_deg),
                         });
                     }
@@ -468,7 +544,7 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
                 op: Op::Engrave,
                 path: FabPath::closed(m.contour.clone()),
                 part: m.part.clone(),
-                what: format!("mark:{}", m.name),
+                what: What::Mark(m.name.clone()),
                 fold_deg: None,
             });
             if profile.hatch_mm > 0.0 {
@@ -478,7 +554,7 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
                         op: Op::Engrave,
                         path: FabPath::line(a, b),
                         part: m.part.clone(),
-                        what: "hatch".into(),
+                        what: What::Hatch,
                         fold_deg: None,
                     });
                 }

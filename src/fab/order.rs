@@ -9,8 +9,8 @@
 //! only accepts improvements, so travel is never longer than the plain
 //! nearest-neighbour order, which is also returned as a baseline.
 
+use super::LAYER_ORDER;
 use super::{FabPath, Item};
-use crate::export::DOCUMENT_ORDER;
 use kurbo::Point;
 
 fn nearest_vertex(p: &FabPath, from: Point) -> usize {
@@ -148,13 +148,14 @@ fn repick(items: &mut [Item], head: Point) {
 }
 
 /// Orders items group by group: (items, travel, greedy baseline travel).
+#[must_use]
 pub fn order(items: Vec<Item>, start: Point) -> (Vec<Item>, f64, f64) {
     let mut head = start;
     let mut greedy_head = start;
     let mut out = Vec::with_capacity(items.len());
     let mut plain = Vec::with_capacity(items.len());
     let (mut travel, mut baseline) = (0.0, 0.0);
-    for layer in DOCUMENT_ORDER {
+    for layer in LAYER_ORDER {
         let group: Vec<Item> = items.iter().filter(|i| i.layer == layer).cloned().collect();
         if group.is_empty() {
             continue;

@@ -99,6 +99,7 @@ pub const BUILT_IN: &[&str] = &["plain", "laser", "blade", "print", "origami-sim
 
 impl Profile {
     /// A built-in profile by name.
+    #[must_use]
     pub fn built_in(name: &str) -> Option<Profile> {
         let p = Profile::default();
         Some(match name {
@@ -263,6 +264,7 @@ impl Profile {
     }
 
     /// Colour of a layer under this profile.
+    #[must_use]
     pub fn color(&self, layer: Layer) -> &str {
         self.colors
             .get(layer.name())
@@ -270,6 +272,7 @@ impl Profile {
     }
 
     /// Fold style for a fold of `angle_deg`.
+    #[must_use]
     pub fn style(&self, angle_deg: f64) -> FoldStyle {
         if angle_deg < 0.0 {
             self.mountain

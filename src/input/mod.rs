@@ -175,6 +175,7 @@ impl<'a> Origins<'a> {
 
 /// Builds a value error for `key` in `source`, located at its line and
 /// column (or in `--set` when one of `set_keys` set it).
+#[must_use]
 pub fn value_error(
     source: &Source,
     spans: &toml::Spanned<toml::de::DeTable<'_>>,

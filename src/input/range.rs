@@ -4,6 +4,7 @@
 use super::Invalid;
 
 /// A value and the range it must lie in, as an error message.
+#[must_use]
 pub fn range_message(value: f64, lo: f64, hi: f64, unit: &str) -> String {
     let n = |v: f64| {
         let s = format!("{v:.3}");

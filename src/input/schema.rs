@@ -40,6 +40,7 @@ pub struct Design {
 impl Design {
     /// The built-in reference oscillator, as a value to edit from a design
     /// script.
+    #[must_use]
     pub fn reference() -> Design {
         super::load(&super::Source::reference(), &[]).expect("the built-in template is valid")
     }

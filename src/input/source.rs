@@ -33,6 +33,7 @@ impl Source {
     }
 
     /// The built-in reference oscillator.
+    #[must_use]
     pub fn reference() -> Source {
         Source {
             name: REFERENCE_NAME.to_string(),
@@ -79,6 +80,7 @@ pub fn read<T: serde::de::DeserializeOwned>(
 }
 
 /// Line and column (1-based) of a byte offset.
+#[must_use]
 pub fn locate(source: &Source, offset: Option<usize>) -> Location {
     let (line, column) = match offset {
         Some(off) => {
@@ -99,6 +101,7 @@ pub fn locate(source: &Source, offset: Option<usize>) -> Location {
 
 /// Byte offset of the deepest existing key along a dotted path like
 /// `parts.frame.span_mm` or `joins[1].fold_deg`.
+#[must_use]
 pub fn find_span(spans: &toml::Spanned<toml::de::DeTable<'_>>, key: &str) -> Option<usize> {
     let mut best = None;
     let mut table = Some(spans.get_ref());

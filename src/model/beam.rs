@@ -37,11 +37,13 @@ impl BeamGeometry {
     };
 
     /// Precompression dL = L0 − S, mm.
+    #[must_use]
     pub fn precompression_mm(&self) -> f64 {
         self.flat_length_mm - self.span_mm
     }
 
     /// Arch rise h = (2/π) √(S dL), mm; 0 when the strip is not compressed.
+    #[must_use]
     pub fn rise_mm(&self) -> f64 {
         let dl = self.precompression_mm();
         if dl <= 0.0 {
@@ -80,6 +82,7 @@ pub struct SnapFromGeometry {
 }
 
 /// Scales the reference measurements to `g`.
+#[must_use]
 pub fn snap_from_geometry(g: &BeamGeometry) -> SnapFromGeometry {
     let r = BeamGeometry::REFERENCE;
     let sh = g.rise_mm() / r.rise_mm();

@@ -333,6 +333,7 @@ pub fn summary(f: &Fit) -> String {
 
 /// The fitted constants as a template fragment (pass it back with
 /// `--constants FILE`, or paste it into a template).
+#[must_use]
 pub fn fragment(f: &Fit) -> String {
     format!(
         "# Fitted by cutfold from {} points: R² = {}, RMS residual {:.4} s\n[environment]\npreset = \"custom\"\nc_th_ws_per_c = {:.6e}\nlambda_w_per_c = {:.6e}\n",

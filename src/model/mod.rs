@@ -85,6 +85,7 @@ pub struct Inputs {
 
 /// λ of the `water` preset: the value that makes Eq. 2 give the measured
 /// 1.21 s at 1.58 A with the paper's other constants (C_th unchanged).
+#[must_use]
 pub fn water_lambda_w_per_c() -> f64 {
     let a = crate::input::Actuator::default();
     let n = beam::measured::F_SNAP_N
@@ -109,6 +110,7 @@ pub fn water_lambda_w_per_c() -> f64 {
 }
 
 /// Resolves the model inputs of a design.
+#[must_use]
 pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
     let mut sources = BTreeMap::new();
     let mut src = |k: &str, v: &str| {
@@ -286,6 +288,7 @@ pub struct Prediction {
 const MAX_CURRENT_A: f64 = 20.0;
 
 /// Evaluates the model with every message and the stall current.
+#[must_use]
 pub fn predict(inp: &Inputs) -> Prediction {
     predict_with(inp, true)
 }
@@ -293,6 +296,7 @@ pub fn predict(inp: &Inputs) -> Prediction {
 /// Evaluates the model; `full = false` skips the stall-current search and
 /// the words (for sweeps over millions of points): `limit` still says what
 /// stops oscillation.
+#[must_use]
 pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     let i = inp.current_a;
     let [a1, a2] = &inp.actuators;
@@ -522,6 +526,7 @@ fn stall_check(inp: &Inputs, current_a: f64, search: bool, steady: Option<(f64, 
 }
 
 /// A current for messages: four decimals, or `none` when there is none.
+#[must_use]
 pub fn amps(v: Option<f64>) -> String {
     v.map_or("none".to_string(), |a| format!("{a:.4}"))
 }

@@ -73,6 +73,7 @@ pub fn step_count(inp: &Inputs, duration_s: f64, sample_dt_s: f64) -> f64 {
 }
 
 /// Runs the simulation for `duration_s` with output every `sample_dt_s`.
+#[must_use]
 pub fn simulate(inp: &Inputs, duration_s: f64, sample_dt_s: f64) -> Simulation {
     let [a1, a2] = inp.actuators;
     let acts = [a1, a2];

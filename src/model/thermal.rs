@@ -22,23 +22,27 @@ pub struct ActuatorConstants {
 
 impl ActuatorConstants {
     /// Heating time constant τ = C_th / λ, s.
+    #[must_use]
     pub fn tau_s(&self) -> f64 {
         self.c_th_ws_per_c / self.lambda_w_per_c
     }
 
     /// Threshold ratio x = λ N / (c_T I² R): the fraction of the steady
     /// temperature rise the pull needs. Oscillation needs x < 1.
+    #[must_use]
     pub fn x(&self, n_n: f64, current_a: f64) -> f64 {
         self.lambda_w_per_c * n_n / (self.c_t_n_per_c * current_a * current_a * self.r_ohm)
     }
 
     /// Threshold current I_min = sqrt(λ N / (c_T R)), A (Eq. 3).
+    #[must_use]
     pub fn i_min_a(&self, n_n: f64) -> f64 {
         (self.lambda_w_per_c * n_n / (self.c_t_n_per_c * self.r_ohm)).sqrt()
     }
 
     /// Pull time from ambient to the threshold, s (half of Eq. 2); `None`
     /// when the current cannot reach it.
+    #[must_use]
     pub fn pull_from_ambient_s(&self, n_n: f64, current_a: f64) -> Option<f64> {
         let x = self.x(n_n, current_a);
         (x < 1.0 && x > 0.0).then(|| -self.tau_s() * (1.0 - x).ln())
@@ -47,6 +51,7 @@ impl ActuatorConstants {
     /// Steady pull time when each pull starts warm: the released actuator
     /// cooled for `other_half_s` with τ_c from the threshold temperature.
     /// Solves θ* = θ∞ + (θ* e^(−T_o/τ_c) − θ∞) e^(−T/τ) for T, s.
+    #[must_use]
     pub fn pull_from_warm_s(&self, n_n: f64, current_a: f64, other_half_s: f64) -> Option<f64> {
         let x = self.x(n_n, current_a);
         if !(x > 0.0 && x < 1.0) {
@@ -59,6 +64,7 @@ impl ActuatorConstants {
 
     /// Time for the released actuator's leftover thermal force to fall from
     /// the threshold to `fraction` of it, s: T_cool = τ_c ln(1/f).
+    #[must_use]
     pub fn cool_time_s(&self, fraction: f64) -> f64 {
         self.tau_cool_s * (1.0 / fraction).ln()
     }
@@ -75,6 +81,7 @@ impl ActuatorConstants {
 /// accumulation); the positive one is found by bisection between a tiny
 /// time and the pull from ambient (the longest possible). Returns `None`
 /// when no positive steady state exists.
+#[must_use]
 pub fn steady_halves_s(
     a: &ActuatorConstants,
     n_a: f64,
@@ -101,6 +108,7 @@ pub fn steady_halves_s(
 /// Symmetric closed form: solves `(1 − u^(1+r)) / (1 − u) = 1/x` for
 /// `T_half = −τ ln u` by bisection on u (the left side rises monotonically
 /// from 1 at u = 0 to 1 + r at u = 1). `None` when `1/x >= 1 + r`.
+#[must_use]
 pub fn symmetric_leftover_half_s(x: f64, tau_s: f64, tau_cool_s: f64) -> Option<f64> {
     if !(x > 0.0 && x < 1.0) {
         return None;

@@ -1,7 +1,7 @@
 //! Tables of sweeps and simulations as CSV and JSON.
 
+use super::{Row, Vary};
 use crate::model::simulate::Simulation;
-use crate::study::{Row, Vary};
 use serde::Serialize;
 use std::fmt::Write;
 
@@ -13,6 +13,7 @@ fn opt(s: &mut String, v: Option<f64>) {
 
 /// Sweep rows as CSV: the varied keys, then the prediction. Numbers are
 /// written in full (shortest round-trip form).
+#[must_use]
 pub fn csv(vary: &[Vary], rows: &[Row]) -> String {
     let mut s = String::with_capacity(rows.len() * 80);
     for v in vary {
@@ -56,6 +57,7 @@ struct Columns<'a> {
 }
 
 /// Sweep rows as column-oriented JSON.
+#[must_use]
 pub fn json(vary: &[Vary], rows: &[Row]) -> String {
     let c = Columns {
         vary,
@@ -79,6 +81,7 @@ pub fn json(vary: &[Vary], rows: &[Row]) -> String {
 }
 
 /// Simulation trace as CSV.
+#[must_use]
 pub fn trace_csv(sim: &Simulation) -> String {
     let mut s = String::from("t_s,w_mm,theta1_c,theta2_c,contact1_closed,contact2_closed\n");
     for p in &sim.trace {

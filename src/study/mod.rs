@@ -8,6 +8,8 @@
 //! inputs from the design; geometry keys (`parts.*`, anything else) rebuild
 //! the whole sheet.
 
+pub mod table;
+
 use crate::build::{build, Built};
 use crate::error::{Error, InputError};
 use crate::input::{self, Design, Source};
@@ -36,6 +38,7 @@ pub enum Path {
 }
 
 /// The evaluation path for a key.
+#[must_use]
 pub fn path_of(key: &str) -> Path {
     match key {
         "supply.current_a" => Path::Current,
@@ -267,6 +270,7 @@ pub struct Solution {
 
 impl Solution {
     /// Why no value works, in words with numbers (`None` if one does).
+    #[must_use]
     pub fn explain(&self) -> Option<String> {
         if !self.values.is_empty() {
             return None;
@@ -407,11 +411,13 @@ impl Vary {
     }
 
     /// Number of values.
+    #[must_use]
     pub fn count(&self) -> usize {
         ((self.to - self.from) / self.step + 1e-9).floor() as usize + 1
     }
 
     /// The k-th value.
+    #[must_use]
     pub fn value(&self, k: usize) -> f64 {
         // Computed from k, not accumulated, so values never drift.
         let v = self.from + self.step * k as f64;
