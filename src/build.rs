@@ -69,6 +69,10 @@ pub struct Built {
     pub prediction: Prediction,
 }
 
+/// Shortest actuator a design may tie, mm (the shortest CSCP the model's
+/// constants are known for).
+pub const MIN_ACTUATOR_MM: f64 = 10.0;
+
 /// Builds the sheet and its prediction.
 pub fn build(design: &Design) -> Result<Built, BuildError> {
     let a = &design.actuator;
@@ -99,7 +103,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     };
     let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
     let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
-    let mut ties: Vec<Vec<ActuatorTie>> = Vec::new();
+    let mut ties: Vec<(String, Vec<ActuatorTie>)> = Vec::new();
     let mut led = [0usize; 2];
     // The beam's part first: the other parts' ranges depend on it.
     parts.sort_by_key(|(n, _)| *n != frame_name);
@@ -109,7 +113,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             .map_err(|e| components::param_error(name, e))?;
         let role = c.role();
         if !role.actuators.is_empty() {
-            ties.push(role.actuators);
+            ties.push((name.clone(), role.actuators));
         }
         led[0] += role.led_sites[0];
         led[1] += role.led_sites[1];
@@ -141,8 +145,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             });
         }
     }
-    let mut spans: Vec<[String; 2]> = Vec::new();
-    for part_ties in &ties {
+    let mut spans: Vec<(String, [String; 2])> = Vec::new();
+    for (part, part_ties) in &ties {
         let mut done: Vec<&str> = Vec::new();
         for t in part_ties {
             for site in [&t.from, &t.to] {
@@ -153,7 +157,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                 asm.add_hole_at_site("tie", site, |p| Contour::circle(p, r))?;
                 done.push(site);
             }
-            spans.push([t.from.clone(), t.to.clone()]);
+            spans.push((part.clone(), [t.from.clone(), t.to.clone()]));
         }
     }
     let mut sheet = asm.build(&design.design.name)?;
@@ -173,8 +177,16 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         Ok(folded.point(s.face, s.at))
     };
     let mut actuators = Vec::new();
-    for [from, to] in &spans {
+    for (part, [from, to]) in &spans {
         let d = site3(from)?.distance(site3(to)?);
+        if d < MIN_ACTUATOR_MM {
+            return Err(BuildError::Parameter {
+                key: format!("parts.{part}.spans"),
+                message: format!(
+                    "the actuator from {from} to {to} is {d:.3} mm long once folded; an actuator needs at least {MIN_ACTUATOR_MM} mm"
+                ),
+            });
+        }
         actuators.push(ActuatorSpan {
             from: from.clone(),
             to: to.clone(),

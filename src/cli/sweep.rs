@@ -16,7 +16,8 @@ pub fn run(args: &SweepArgs) -> Result<u8, Fail> {
         .map(|v| Vary::parse(v).map_err(Fail::input))
         .collect::<Result<_, _>>()?;
     let (origins, st) = study(&args.design)?;
-    let total: usize = vary.iter().map(Vary::count).product();
+    let total =
+        cutfold::study::sweep_points(&vary).map_err(|e| Fail::from_error(&origins.origins(), e))?;
     let bar = indicatif::ProgressBar::new(total as u64);
     if total < 20_000 {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());

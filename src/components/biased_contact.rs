@@ -119,6 +119,17 @@ impl Component for BiasedContact {
             self.flap_width_mm / 2.0 - 0.5,
             "mm",
         )?;
+        // A corner arc shorter than the output grid cannot be drawn: 0 (square)
+        // or at least 0.05 mm.
+        if self.corner_radius_mm > 0.0 && self.corner_radius_mm < 0.05 {
+            return Err(Invalid::new(
+                "corner_radius_mm",
+                format!(
+                    "expected 0 (square) or at least 0.05 mm, found {}",
+                    self.corner_radius_mm
+                ),
+            ));
+        }
         check("bias_deg", self.bias_deg, 5.0, 90.0, "degrees")?;
         if !(1..=2).contains(&self.switch) {
             return Err(Invalid::new("switch",

@@ -98,10 +98,25 @@ impl LedPanel {
     }
 }
 
+/// Most rows of an LED pattern.
+pub const MAX_ROWS: usize = 40;
+/// Most cells (sites and gaps) of an LED pattern.
+pub const MAX_CELLS: usize = 1_600;
+
 impl Component for LedPanel {
     const KIND: &'static str = "led-panel";
 
     fn validate(&self, _ctx: &Context) -> Result<(), Invalid> {
+        let cells: usize = self.pattern.iter().map(|r| r.chars().count()).sum();
+        if self.pattern.len() > MAX_ROWS || cells > MAX_CELLS {
+            return Err(Invalid::new(
+                "pattern",
+                format!(
+                    "{} rows and {cells} cells, more than the {MAX_ROWS} rows and {MAX_CELLS} cells a panel may have",
+                    self.pattern.len()
+                ),
+            ));
+        }
         for (i, row) in self.pattern.iter().enumerate() {
             if let Some(c) = row.chars().find(|c| !matches!(c, '1' | '2' | '.')) {
                 return Err(Invalid::new(

@@ -6,12 +6,14 @@
 pub mod drc;
 pub mod kerf;
 pub mod order;
+mod path;
 pub mod profile;
 
 pub use crate::error::FabError;
 use crate::geom::{Contour, Vertex};
 use crate::sheet::{EdgeKind, Label, Layer, Sheet};
 use kurbo::Point;
+pub use path::FabPath;
 pub use profile::{FoldStyle, Profile};
 use serde::Serialize;
 
@@ -26,116 +28,6 @@ pub enum Op {
     Engrave,
     /// Not made (information).
     Info,
-}
-
-/// A tool path: vertices with bulges (arcs), closed or open. For an open
-/// path the last vertex's bulge is unused.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FabPath {
-    /// Vertices, mm.
-    pub vertices: Vec<Vertex>,
-    /// Whether the last vertex joins the first.
-    pub closed: bool,
-}
-
-impl FabPath {
-    /// A closed path from a contour.
-    #[must_use]
-    pub fn closed(c: Contour) -> FabPath {
-        FabPath {
-            vertices: c.vertices,
-            closed: true,
-        }
-    }
-
-    /// An open straight path.
-    #[must_use]
-    pub fn line(a: Point, b: Point) -> FabPath {
-        FabPath {
-            vertices: vec![Vertex { p: a, bulge: 0.0 }, Vertex { p: b, bulge: 0.0 }],
-            closed: false,
-        }
-    }
-
-    /// Whether it is one open straight segment (a LINE in DXF).
-    #[must_use]
-    pub fn is_straight_line(&self) -> bool {
-        !self.closed && self.vertices.len() == 2 && self.vertices[0].bulge == 0.0
-    }
-
-    /// Where the tool enters.
-    #[must_use]
-    pub fn start(&self) -> Point {
-        self.vertices[0].p
-    }
-
-    /// Where the tool leaves.
-    #[must_use]
-    pub fn end(&self) -> Point {
-        if self.closed {
-            self.vertices[0].p
-        } else {
-            self.vertices[self.vertices.len() - 1].p
-        }
-    }
-
-    /// Length, mm (exact for arcs).
-    #[must_use]
-    pub fn length_mm(&self) -> f64 {
-        let n = self.vertices.len();
-        let segs = if self.closed { n } else { n.saturating_sub(1) };
-        (0..segs)
-            .map(|i| {
-                crate::geom::Segment {
-                    a: self.vertices[i].p,
-                    b: self.vertices[(i + 1) % n].p,
-                    bulge: self.vertices[i].bulge,
-                }
-                .length_mm()
-            })
-            .sum()
-    }
-
-    /// The same path run the other way.
-    #[must_use]
-    pub fn reversed(&self) -> FabPath {
-        if self.closed {
-            return FabPath::closed(
-                Contour {
-                    vertices: self.vertices.clone(),
-                }
-                .reversed(),
-            );
-        }
-        let n = self.vertices.len();
-        let mut v: Vec<Vertex> = Vec::with_capacity(n);
-        for i in (0..n).rev() {
-            let bulge = if i > 0 {
-                -self.vertices[i - 1].bulge
-            } else {
-                0.0
-            };
-            v.push(Vertex {
-                p: self.vertices[i].p,
-                bulge,
-            });
-        }
-        FabPath {
-            vertices: v,
-            closed: false,
-        }
-    }
-
-    /// A closed path started at vertex `k`.
-    #[must_use]
-    pub fn rotated(&self, k: usize) -> FabPath {
-        let mut v = self.vertices.clone();
-        v.rotate_left(k);
-        FabPath {
-            vertices: v,
-            closed: self.closed,
-        }
-    }
 }
 
 /// What a path of the plan is.

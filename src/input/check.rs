@@ -4,6 +4,14 @@ use super::range::check_range;
 use super::schema::{Design, Preset};
 use super::Invalid;
 
+/// Most characters of a design or part name (file names are built from
+/// them).
+pub const MAX_NAME_CHARS: usize = 64;
+/// Most characters of a one-line text (description, film).
+pub const MAX_TEXT_CHARS: usize = 500;
+/// Most parts (and joins) of one design.
+pub const MAX_PARTS: usize = 200;
+
 /// Checks every value of a design; the error names the key.
 pub fn check(d: &Design) -> Result<(), Invalid> {
     if d.design.name.is_empty()
@@ -20,6 +28,56 @@ pub fn check(d: &Design) -> Result<(), Invalid> {
                 d.design.name
             ),
         ));
+    }
+    for (key, text, max) in [
+        ("design.name", &d.design.name, MAX_NAME_CHARS),
+        ("design.description", &d.design.description, MAX_TEXT_CHARS),
+        ("material.film", &d.material.film, MAX_TEXT_CHARS),
+    ] {
+        let n = text.chars().count();
+        if n > max {
+            return Err(Invalid::new(
+                key,
+                format!("expected at most {max} characters, found {n}"),
+            ));
+        }
+        if let Some(c) = text.chars().find(|c| c.is_control()) {
+            return Err(Invalid::new(
+                key,
+                format!("expected one line of text, found the control character {c:?}"),
+            ));
+        }
+    }
+    if d.parts.len() > MAX_PARTS {
+        return Err(Invalid::new(
+            "parts",
+            format!(
+                "expected at most {MAX_PARTS} parts, found {}",
+                d.parts.len()
+            ),
+        ));
+    }
+    if d.joins.len() > MAX_PARTS {
+        return Err(Invalid::new(
+            "joins",
+            format!(
+                "expected at most {MAX_PARTS} joins, found {}",
+                d.joins.len()
+            ),
+        ));
+    }
+    for name in d.parts.keys() {
+        let ok = !name.is_empty()
+            && name.chars().count() <= MAX_NAME_CHARS
+            && name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+        if !ok {
+            return Err(Invalid::new(
+                format!("parts.{name}"),
+                format!("expected a part name of letters, digits, - and _ (at most {MAX_NAME_CHARS}), found {name:?}"),
+            ));
+        }
     }
     check_range(
         "material.thickness_mm",
@@ -151,6 +209,13 @@ pub fn check(d: &Design) -> Result<(), Invalid> {
             -180.0,
             180.0,
             "degrees",
+        )?;
+        check_range(
+            &format!("joins[{i}].offset_mm"),
+            j.offset_mm,
+            -1000.0,
+            1000.0,
+            "mm",
         )?;
     }
     Ok(())

@@ -154,7 +154,10 @@ impl<'a> Origins<'a> {
     #[must_use]
     pub fn locate(&self, key: &str) -> Location {
         let touches = |s: &str| {
-            s == key || key.starts_with(&format!("{s}.")) || s.starts_with(&format!("{key}."))
+            s == key
+                || key.starts_with(&format!("{s}."))
+                || key.starts_with(&format!("{s}["))
+                || s.starts_with(&format!("{key}."))
         };
         if let Some((_, arg)) = self.sets.iter().rev().find(|(s, _)| touches(s)) {
             return set_location(arg);
@@ -199,8 +202,14 @@ pub fn value_error(
 }
 
 fn set_location(arg: &str) -> Location {
+    // A long value is shortened: the message names it, it need not repeat it.
+    let shown: String = if arg.chars().count() > 80 {
+        arg.chars().take(77).chain("...".chars()).collect()
+    } else {
+        arg.to_string()
+    };
     Location {
-        file: format!("--set {arg}"),
+        file: format!("--set {shown}"),
         line: None,
         column: None,
     }

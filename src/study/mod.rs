@@ -27,7 +27,7 @@ pub struct Study {
 }
 
 /// How a key is re-evaluated.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub enum Path {
     /// Only the supply current changes.
     Current,
@@ -358,6 +358,45 @@ fn check_value(key: &str, v: f64) -> Result<(), Error> {
     input::check_range(key, v, 0.0, 20.0, "A").map_err(vary_error)
 }
 
+/// Most points of a sweep of the supply current alone (the model's cheap
+/// path: a few seconds).
+pub const MAX_SWEEP_POINTS: usize = 5_000_000;
+/// Most points of a sweep that changes other model constants.
+pub const MAX_MODEL_SWEEP_POINTS: usize = 1_000_000;
+/// Most points of a sweep that rebuilds the sheet at every point.
+pub const MAX_REBUILD_SWEEP_POINTS: usize = 20_000;
+
+/// The number of points of a sweep over `vary`, checked against the limit
+/// for the slowest path any of its keys takes; the error names the limit.
+pub fn sweep_points(vary: &[Vary]) -> Result<usize, Error> {
+    let total: f64 = vary.iter().map(|v| v.count() as f64).product();
+    let (limit, what) = match vary.iter().map(|v| path_of(&v.key)).max() {
+        Some(Path::Rebuild) => (MAX_REBUILD_SWEEP_POINTS, "a sweep that rebuilds the sheet"),
+        Some(Path::Model) => (MAX_MODEL_SWEEP_POINTS, "a sweep of model constants"),
+        _ => (MAX_SWEEP_POINTS, "a sweep"),
+    };
+    if total > limit as f64 {
+        let args: Vec<String> = vary
+            .iter()
+            .map(|v| format!("{}={}:{}:{}", v.key, v.from, v.to, v.step))
+            .collect();
+        return Err(Error::Input(InputError::Value {
+            at: crate::error::Location {
+                file: format!("--vary {}", args.join(" --vary ")),
+                line: None,
+                column: None,
+            },
+            key: vary
+                .iter()
+                .map(|v| v.key.as_str())
+                .collect::<Vec<_>>()
+                .join(" × "),
+            message: format!("{total:.0} points, more than the {limit} {what} may have"),
+        }));
+    }
+    Ok(total as usize)
+}
+
 /// A range to sweep: `KEY=FROM:TO:STEP`.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Vary {
@@ -376,7 +415,7 @@ impl Vary {
     pub fn parse(arg: &str) -> Result<Vary, InputError> {
         let bad = |why: &str| InputError::Value {
             at: crate::error::Location {
-                file: "--vary".into(),
+                file: format!("--vary {arg}"),
                 line: None,
                 column: None,
             },
@@ -386,6 +425,15 @@ impl Vary {
             ),
         };
         let (key, spec) = arg.split_once('=').ok_or_else(|| bad("no `=`"))?;
+        let key_ok = !key.trim().is_empty()
+            && key.trim().split('.').all(|s| {
+                !s.is_empty()
+                    && s.chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+            });
+        if !key_ok {
+            return Err(bad("no valid KEY before `=`"));
+        }
         let parts: Vec<&str> = spec.split(':').collect();
         if parts.len() != 3 {
             return Err(bad("expected three numbers"));
@@ -404,8 +452,12 @@ impl Vary {
             to,
             step,
         };
-        if v.count() > 50_000_000 {
-            return Err(bad("more than 50 million points"));
+        // Counted in floating point first: a tiny step must not overflow.
+        let n = ((to - from) / step + 1e-9).floor() + 1.0;
+        if !(n <= MAX_SWEEP_POINTS as f64) {
+            return Err(bad(&format!(
+                "{n:.3e} points, more than the {MAX_SWEEP_POINTS} a sweep may have"
+            )));
         }
         Ok(v)
     }
@@ -450,7 +502,7 @@ pub struct Row {
 /// done, now and then.
 pub fn sweep(study: &Study, vary: &[Vary], progress: &dyn Fn(usize)) -> Result<Vec<Row>, Error> {
     let dims: Vec<usize> = vary.iter().map(Vary::count).collect();
-    let total: usize = dims.iter().product();
+    let total = sweep_points(vary)?;
     let mut rows = Vec::with_capacity(total);
     // Check both ends of every range up front, so a bad range fails at once
     // instead of after a million points.
