@@ -454,7 +454,7 @@ impl Vary {
         };
         // Counted in floating point first: a tiny step must not overflow.
         let n = ((to - from) / step + 1e-9).floor() + 1.0;
-        if !(n <= MAX_SWEEP_POINTS as f64) {
+        if n.is_nan() || n > MAX_SWEEP_POINTS as f64 {
             return Err(bad(&format!(
                 "{n:.3e} points, more than the {MAX_SWEEP_POINTS} a sweep may have"
             )));
