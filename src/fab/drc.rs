@@ -19,15 +19,70 @@ pub enum Severity {
     Warning,
 }
 
+/// The rule a finding breaks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Rule {
+    /// A fold that runs through a hole.
+    FoldCrossesHole,
+    /// A fold that ends inside the sheet.
+    FoldEnd,
+    /// A hole that is not inside its face.
+    HoleOutsideFace,
+    /// A hole too small for the kerf, or a contour the kerf cannot offset.
+    Kerf,
+    /// A feature narrower than the profile's minimum.
+    NarrowFeature,
+    /// A cut contour that does not close.
+    OpenContour,
+    /// Two faces overlap in the flat layout.
+    Overlap,
+    /// A contour that crosses itself.
+    SelfIntersection,
+    /// The sheet does not fit the stock.
+    Stock,
+    /// Too little film between a hole and its face's edge.
+    ThinBridge,
+}
+
+impl Rule {
+    /// The rule's name in reports (`open-contour`, `narrow-feature`, ...).
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Rule::FoldCrossesHole => "fold-crosses-hole",
+            Rule::FoldEnd => "fold-end",
+            Rule::HoleOutsideFace => "hole-outside-face",
+            Rule::Kerf => "kerf",
+            Rule::NarrowFeature => "narrow-feature",
+            Rule::OpenContour => "open-contour",
+            Rule::Overlap => "overlap",
+            Rule::SelfIntersection => "self-intersection",
+            Rule::Stock => "stock",
+            Rule::ThinBridge => "thin-bridge",
+        }
+    }
+}
+
+impl std::fmt::Display for Rule {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl PartialEq<&str> for Rule {
+    fn eq(&self, other: &&str) -> bool {
+        self.name() == *other
+    }
+}
+
 /// One finding.
 #[derive(Clone, Debug, Serialize)]
 pub struct Finding {
     /// Error or warning.
     pub severity: Severity,
-    /// Rule name: `open-contour`, `self-intersection`, `overlap`,
-    /// `fold-crosses-hole`, `fold-end`, `narrow-feature`, `thin-bridge`,
-    /// `kerf`, `stock`.
-    pub rule: &'static str,
+    /// The rule it breaks.
+    pub rule: Rule,
     /// Component (part instance) it concerns.
     pub part: String,
     /// Where, in sheet mm.
@@ -42,7 +97,7 @@ impl Finding {
     pub fn overlap(o: &Overlap) -> Finding {
         Finding {
             severity: Severity::Error,
-            rule: "overlap",
+            rule: Rule::Overlap,
             part: o.part().to_string(),
             at_mm: o.at_mm,
             message: o.to_string(),
@@ -138,7 +193,15 @@ fn self_intersection(c: &Contour) -> Option<Point> {
 /// along the contour is much longer than that distance (three times, plus
 /// a millimetre), so neighbouring points of a flattened arc do not count.
 fn narrowest(c: &Contour) -> Option<(f64, Point)> {
-    let pts = c.flatten(0.01);
+    // Points at most 1 mm apart: a long strip whose only vertices are its
+    // corners is measured along its length, not just at its ends.
+    let flat = c.flatten(0.01);
+    let mut pts = Vec::with_capacity(flat.len());
+    for (k, &a) in flat.iter().enumerate() {
+        let b = flat[(k + 1) % flat.len()];
+        let steps = (a.distance(b) / SAMPLE_MM).ceil().max(1.0) as usize;
+        pts.extend((0..steps).map(|i| a.lerp(b, i as f64 / steps as f64)));
+    }
     let n = pts.len();
     if n < 3 {
         return None;
@@ -170,6 +233,9 @@ fn narrowest(c: &Contour) -> Option<(f64, Point)> {
     best
 }
 
+/// Spacing of the points a contour's width is measured at, mm.
+const SAMPLE_MM: f64 = 1.0;
+
 /// Minimum width of a hole (diameter of a circle, width of a slot), mm.
 fn hole_width(c: &Contour) -> f64 {
     let segs: Vec<_> = c.segments().collect();
@@ -200,7 +266,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         if !closed {
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "open-contour",
+                rule: Rule::OpenContour,
                 part: root.clone(),
                 at_mm: pt(at),
                 message: "a cut contour does not close: its edges do not meet".into(),
@@ -210,7 +276,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         if let Some(p) = self_intersection(&c) {
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "self-intersection",
+                rule: Rule::SelfIntersection,
                 part: root.clone(),
                 at_mm: pt(p),
                 message: "a cut contour crosses itself".into(),
@@ -221,7 +287,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
                 let part = nearest_part(sheet, p);
                 out.push(Finding {
                     severity: Severity::Error,
-                    rule: "narrow-feature",
+                    rule: Rule::NarrowFeature,
                     part,
                     at_mm: pt(p),
                     message: format!(
@@ -240,7 +306,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         if let Some(p) = self_intersection(&h.contour) {
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "self-intersection",
+                rule: Rule::SelfIntersection,
                 part: h.part.clone(),
                 at_mm: pt(p),
                 message: format!("hole `{}` crosses itself", h.name),
@@ -250,7 +316,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         if w < profile.min_feature_mm {
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "narrow-feature",
+                rule: Rule::NarrowFeature,
                 part: h.part.clone(),
                 at_mm: pt(at),
                 message: format!(
@@ -261,7 +327,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         } else if w <= profile.kerf_mm {
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "kerf",
+                rule: Rule::Kerf,
                 part: h.part.clone(),
                 at_mm: pt(at),
                 message: format!(
@@ -277,7 +343,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         if !inside {
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "hole-outside-face",
+                rule: Rule::HoleOutsideFace,
                 part: h.part.clone(),
                 at_mm: pt(at),
                 message: format!("hole `{}` is not inside face {}", h.name, face.name),
@@ -285,7 +351,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         } else if bridge < profile.min_feature_mm {
             out.push(Finding {
                 severity: Severity::Warning,
-                rule: "thin-bridge",
+                rule: Rule::ThinBridge,
                 part: h.part.clone(),
                 at_mm: pt(at),
                 message: format!(
@@ -310,7 +376,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
             if crosses {
                 out.push(Finding {
                     severity: Severity::Error,
-                    rule: "fold-crosses-hole",
+                    rule: Rule::FoldCrossesHole,
                     part: f.part.clone(),
                     at_mm: pt(f.a.midpoint(f.b)),
                     message: format!(
@@ -332,7 +398,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
             if !on_boundary && !on_fold {
                 out.push(Finding {
                     severity: Severity::Error,
-                    rule: "fold-end",
+                    rule: Rule::FoldEnd,
                     part: f.part.clone(),
                     at_mm: pt(end),
                     message: format!(
@@ -348,7 +414,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         if !fits(bb.width(), bb.height()) && !fits(bb.height(), bb.width()) {
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "stock",
+                rule: Rule::Stock,
                 part: root.clone(),
                 at_mm: (bb.x1, bb.y1),
                 message: format!(
@@ -380,7 +446,7 @@ pub fn check_all(
         Err(e) => {
             findings.push(Finding {
                 severity: Severity::Error,
-                rule: "kerf",
+                rule: Rule::Kerf,
                 part: e.part,
                 at_mm: (0.0, 0.0),
                 message: e.message,
@@ -403,7 +469,7 @@ pub fn check_plan(plan: &super::Plan, profile: &Profile) -> Vec<Finding> {
             let p = it.path.start();
             out.push(Finding {
                 severity: Severity::Error,
-                rule: "open-contour",
+                rule: Rule::OpenContour,
                 part: it.part.clone(),
                 at_mm: (p.x, p.y),
                 message: format!(
@@ -441,4 +507,216 @@ fn nearest_part(sheet: &Sheet, p: Point) -> String {
         }
     }
     best.1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sheet::{Face, Fold, Hole};
+
+    fn face(name: &str, outline: Contour) -> Face {
+        Face {
+            part: "p".into(),
+            name: name.into(),
+            outline,
+            role: None,
+        }
+    }
+
+    fn sheet(faces: Vec<Face>) -> Sheet {
+        Sheet {
+            design: "t".into(),
+            faces,
+            ..Sheet::default()
+        }
+    }
+
+    fn rules(s: &Sheet, profile: &Profile) -> Vec<(Rule, String)> {
+        check(s, profile, None)
+            .into_iter()
+            .map(|f| (f.rule, f.message))
+            .collect()
+    }
+
+    #[test]
+    fn a_plain_rectangle_passes() {
+        let s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 10.0))]);
+        assert!(rules(&s, &Profile::default()).is_empty());
+    }
+
+    #[test]
+    fn a_strip_narrower_than_the_minimum_is_measured() {
+        // 0.5 mm wide: passes plain (0.3 mm), fails blade (0.8 mm).
+        let s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 0.5))]);
+        assert!(rules(&s, &Profile::default()).is_empty());
+        let r = rules(&s, &Profile::built_in("blade").unwrap());
+        assert_eq!(r.len(), 1, "{r:?}");
+        assert_eq!(r[0].0, Rule::NarrowFeature);
+        assert!(r[0].1.contains("0.500 mm across"), "{}", r[0].1);
+    }
+
+    #[test]
+    fn a_notch_leaves_its_neck_width() {
+        // A 10 × 10 square with a slit from the top leaving a 0.2 mm neck:
+        // the narrowest width is the slit's 0.2 mm, not the square's 10.
+        let pts = [
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (10.0, 10.0),
+            (5.1, 10.0),
+            (5.1, 2.0),
+            (4.9, 2.0),
+            (4.9, 10.0),
+            (0.0, 10.0),
+        ]
+        .map(|(x, y)| Point::new(x, y));
+        let (w, at) = narrowest(&Contour::polygon(&pts)).unwrap();
+        assert!((w - 0.2).abs() < 1e-9, "{w}");
+        assert!((at.x - 5.0).abs() <= 0.11 && at.y >= 2.0, "{at:?}");
+    }
+
+    #[test]
+    fn a_contour_crossing_itself_through_its_closing_segment_is_found() {
+        // The last segment (back to the start) crosses the second one.
+        let pts =
+            [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
+        let p = self_intersection(&Contour::polygon(&pts)).expect("crossing");
+        assert!(
+            (p.x - 5.0).abs() < 1e-9 && (p.y - 5.0).abs() < 1e-9,
+            "{p:?}"
+        );
+        let square =
+            [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
+        assert!(self_intersection(&Contour::polygon(&square)).is_none());
+    }
+
+    #[test]
+    fn overlapping_faces_are_named_with_their_area() {
+        let s = sheet(vec![
+            face("a", Contour::rect(0.0, 0.0, 10.0, 10.0)),
+            face("b", Contour::rect(8.0, 0.0, 10.0, 10.0)),
+        ]);
+        let f = check(&s, &Profile::default(), None);
+        let o = f.iter().find(|f| f.rule == Rule::Overlap).expect("overlap");
+        assert!(
+            o.message.contains("p.a and p.b share 20.00 mm²"),
+            "{}",
+            o.message
+        );
+        assert_eq!(o.at_mm, (9.0, 5.0));
+    }
+
+    #[test]
+    fn holes_too_small_outside_or_near_the_edge() {
+        let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+        let hole = |name: &str, c: Point, r: f64| Hole {
+            part: "p".into(),
+            name: name.into(),
+            face: 0,
+            contour: Contour::circle(c, r),
+        };
+        s.holes.push(hole("tiny", Point::new(10.0, 10.0), 0.1));
+        s.holes.push(hole("away", Point::new(40.0, 10.0), 1.0));
+        s.holes.push(hole("edge", Point::new(1.1, 10.0), 1.0));
+        let r = rules(&s, &Profile::default());
+        assert!(
+            r.iter()
+                .any(|(k, m)| *k == Rule::NarrowFeature && m.contains("`tiny` is 0.200 mm")),
+            "{r:?}"
+        );
+        assert!(
+            r.iter()
+                .any(|(k, m)| *k == Rule::HoleOutsideFace && m.contains("`away`")),
+            "{r:?}"
+        );
+        assert!(
+            r.iter()
+                .any(|(k, m)| *k == Rule::ThinBridge && m.contains("only 0.100 mm")),
+            "{r:?}"
+        );
+        // Under a kerf wider than the hole, a hole that passes the minimum
+        // width is still too small to cut.
+        let mut wide_kerf = Profile::default();
+        wide_kerf.kerf_mm = 1.0;
+        s.holes.clear();
+        s.holes.push(hole("small", Point::new(10.0, 10.0), 0.4));
+        let r = rules(&s, &wide_kerf);
+        assert!(
+            r.iter()
+                .any(|(k, m)| *k == Rule::Kerf && m.contains("0.800 mm across")),
+            "{r:?}"
+        );
+    }
+
+    #[test]
+    fn folds_must_run_edge_to_edge_and_miss_holes() {
+        let mut s = sheet(vec![
+            face("a", Contour::rect(0.0, 0.0, 10.0, 10.0)),
+            face("b", Contour::rect(10.0, 0.0, 10.0, 10.0)),
+        ]);
+        for f in &mut s.faces {
+            f.outline = Contour::rect(f.outline.bounding_box().x0, 0.0, 10.0, 10.0);
+        }
+        s.folds.push(Fold {
+            a: Point::new(10.0, 0.0),
+            b: Point::new(10.0, 10.0),
+            angle_deg: 90.0,
+            faces: [0, 1],
+            part: "p".into(),
+        });
+        assert!(
+            rules(&s, &Profile::default()).is_empty(),
+            "{:?}",
+            rules(&s, &Profile::default())
+        );
+        // A fold that stops short of the edge.
+        s.folds[0].b = Point::new(10.0, 8.0);
+        let r = rules(&s, &Profile::default());
+        assert!(r.iter().any(|(k, _)| *k == Rule::FoldEnd), "{r:?}");
+        s.folds[0].b = Point::new(10.0, 10.0);
+        // A hole on the fold line.
+        s.holes.push(Hole {
+            part: "p".into(),
+            name: "on".into(),
+            face: 0,
+            contour: Contour::circle(Point::new(10.0, 5.0), 1.0),
+        });
+        let r = rules(&s, &Profile::default());
+        assert!(
+            r.iter()
+                .any(|(k, m)| *k == Rule::FoldCrossesHole && m.contains("`on`")),
+            "{r:?}"
+        );
+    }
+
+    #[test]
+    fn the_sheet_must_fit_the_stock_either_way_round() {
+        let s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 200.0, 100.0))]);
+        let f = |w, h| check(&s, &Profile::default(), Some((w, h)));
+        assert!(f(200.0, 100.0).is_empty());
+        assert!(f(100.0, 200.0).is_empty());
+        let r = f(199.9, 199.9);
+        assert_eq!(r.len(), 1);
+        assert_eq!(r[0].rule, Rule::Stock);
+        assert!(
+            r[0].message.contains("200.0 × 100.0 mm"),
+            "{}",
+            r[0].message
+        );
+    }
+
+    #[test]
+    fn the_gate_passes_warnings_and_stops_errors() {
+        let ok = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 10.0))]);
+        let (plan, findings) = gate(&ok, &Profile::default(), None).unwrap();
+        assert!(findings.is_empty());
+        assert!(!plan.items.is_empty());
+        let e = gate(&ok, &Profile::default(), Some((5.0, 5.0))).unwrap_err();
+        assert_eq!(e.errors.len(), 1);
+        assert!(
+            e.to_string()
+                .starts_with("t: the design-rule check found 1 error(s) for the plain profile"),
+            "{e}"
+        );
+    }
 }
