@@ -636,8 +636,10 @@ mod tests {
         );
         // Under a kerf wider than the hole, a hole that passes the minimum
         // width is still too small to cut.
-        let mut wide_kerf = Profile::default();
-        wide_kerf.kerf_mm = 1.0;
+        let wide_kerf = Profile {
+            kerf_mm: 1.0,
+            ..Profile::default()
+        };
         s.holes.clear();
         s.holes.push(hole("small", Point::new(10.0, 10.0), 0.4));
         let r = rules(&s, &wide_kerf);
