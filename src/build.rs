@@ -69,6 +69,19 @@ pub struct Built {
     pub prediction: Prediction,
 }
 
+/// A composition error tied to the key that caused it, so the user is
+/// pointed at the join or part in the template. Overlaps stay what they are
+/// (a finding about the layout, not about one key).
+fn at_key(key: String, e: BuildError) -> BuildError {
+    match e {
+        BuildError::Overlap(_) | BuildError::Parameter { .. } => e,
+        e => BuildError::Parameter {
+            key,
+            message: e.to_string(),
+        },
+    }
+}
+
 /// Shortest actuator a design may tie, mm (the shortest CSCP the model's
 /// constants are known for).
 pub const MIN_ACTUATOR_MM: f64 = 10.0;
@@ -135,7 +148,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                     format!("no part named `{cp}` in [parts]")
                 },
             })?;
-        asm.attach(pp, pport, cp, child, cport, j.fold_deg, j.offset_mm)?;
+        asm.attach(pp, pport, cp, child, cport, j.fold_deg, j.offset_mm)
+            .map_err(|e| at_key(format!("joins[{i}]"), e))?;
     }
     for (name, part) in &built_parts {
         if !part.faces.is_empty() {
@@ -154,13 +168,17 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                     continue;
                 }
                 let r = t.hole_diameter_mm / 2.0;
-                asm.add_hole_at_site("tie", site, |p| Contour::circle(p, r))?;
+                asm.add_hole_at_site("tie", site, |p| Contour::circle(p, r))
+                    .map_err(|e| at_key(format!("parts.{part}.spans"), e))?;
                 done.push(site);
             }
             spans.push((part.clone(), [t.from.clone(), t.to.clone()]));
         }
     }
-    let mut sheet = asm.build(&design.design.name)?;
+    let mut sheet = asm.build(&design.design.name).map_err(|e| match e {
+        BuildError::FoldNotOnEdge { ref part, .. } => at_key(format!("parts.{part}"), e),
+        e => e,
+    })?;
     let folded = Folded::fold(&sheet);
 
     let clamp = clamp_geometry(&sheet, &folded, &frame_name, &beam)?;
@@ -317,5 +335,91 @@ fn annotate(sheet: &mut Sheet, design: &Design, inputs: &Inputs, p: &Prediction)
             height_mm: h,
             layer: Layer::Annotate,
         });
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::{load, Source};
+
+    fn design(sets: &[&str]) -> Design {
+        let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+        load(&Source::reference(), &sets).unwrap()
+    }
+
+    fn key_of(e: BuildError) -> (String, String) {
+        match e {
+            BuildError::Parameter { key, message } => (key, message),
+            other => panic!("expected a parameter error, got {other}"),
+        }
+    }
+
+    #[test]
+    fn the_reference_folds_to_its_clamp_span_and_actuator_lengths() {
+        let b = build(&design(&[])).unwrap();
+        assert!((b.folded_report.clamp_span_mm - 40.0).abs() < 1e-9);
+        assert_eq!(b.folded_report.actuators.len(), 2);
+        for a in &b.folded_report.actuators {
+            assert!((a.length_mm - 69.0).abs() < 0.01, "{}", a.length_mm);
+        }
+        assert!((b.folded_report.precompression_mm - 0.28).abs() < 1e-9);
+        assert_eq!(b.inputs.switches, 2);
+        assert!((b.prediction.t_osc_s.unwrap() - 4.255).abs() < 0.001);
+        // Two tie holes per actuator end site, shared at the beam centre.
+        let ties = b.sheet.holes.iter().filter(|h| h.name == "tie").count();
+        assert_eq!(ties, 3);
+        // The annotation carries the verdict.
+        assert!(b
+            .sheet
+            .labels
+            .iter()
+            .any(|l| l.text.starts_with("predicted period 4.255 s")));
+    }
+
+    #[test]
+    fn a_design_needs_exactly_one_part_that_holds_the_beam() {
+        let mut d = design(&[]);
+        d.parts.remove("frame");
+        let (key, message) = key_of(build(&d).unwrap_err());
+        assert_eq!(key, "parts");
+        assert!(message.contains("found 0"), "{message}");
+        let mut d = design(&[]);
+        let frame = d.parts["frame"].clone();
+        d.parts.insert("frame2".into(), frame);
+        let (_, message) = key_of(build(&d).unwrap_err());
+        assert!(message.contains("found 2"), "{message}");
+    }
+
+    #[test]
+    fn an_unknown_kind_lists_the_registry() {
+        let d = design(&["parts.frame.kind=\"bridge\""]);
+        let (key, message) = key_of(build(&d).unwrap_err());
+        assert_eq!(key, "parts.frame.kind");
+        for k in crate::components::kinds() {
+            assert!(message.contains(k), "{message} lacks {k}");
+        }
+    }
+
+    #[test]
+    fn composition_errors_name_the_join_or_part() {
+        let mut d = design(&[]);
+        d.joins[0].parent = "frame.nowhere".into();
+        let (key, message) = key_of(build(&d).unwrap_err());
+        assert_eq!(key, "joins[0]");
+        assert!(message.contains("no port `nowhere`"), "{message}");
+        let mut d = design(&[]);
+        d.joins[0].offset_mm = 500.0;
+        let (key, message) = key_of(build(&d).unwrap_err());
+        assert_eq!(key, "joins[0]");
+        assert!(message.contains("do not meet"), "{message}");
+    }
+
+    #[test]
+    fn an_actuator_too_short_to_tie_is_refused() {
+        let d = design(&["parts.anchors.spans=[[\"frame.centre\", \"frame.centre\"]]"]);
+        let (key, message) = key_of(build(&d).unwrap_err());
+        assert_eq!(key, "parts.anchors.spans");
+        assert!(message.contains("0.000 mm long"), "{message}");
     }
 }

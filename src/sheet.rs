@@ -396,3 +396,78 @@ fn merge_collinear(c: &mut Contour) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn templates() -> Vec<Sheet> {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/templates");
+        let mut paths: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        paths.sort();
+        paths
+            .iter()
+            .map(|p| {
+                let src = crate::input::Source::from_file(p.to_str().unwrap()).unwrap();
+                let d = crate::input::load(&src, &[]).unwrap();
+                crate::build::build(&d).unwrap().sheet
+            })
+            .collect()
+    }
+
+    #[test]
+    fn every_template_sheet_is_a_valid_net() {
+        let sheets = templates();
+        assert_eq!(sheets.len(), 6);
+        for s in &sheets {
+            let name = &s.design;
+            for f in &s.faces {
+                assert!(
+                    f.outline.is_ccw(),
+                    "{name}: {}.{} is clockwise",
+                    f.part,
+                    f.name
+                );
+            }
+            let edges = s.classify_edges();
+            // Every fold is an edge of exactly its two faces.
+            for (i, fold) in s.folds.iter().enumerate() {
+                let on: Vec<usize> = edges
+                    .iter()
+                    .filter(|e| e.2 == EdgeKind::Fold(i))
+                    .map(|e| e.0)
+                    .collect();
+                let mut want = fold.faces.to_vec();
+                want.sort_unstable();
+                let mut got = on.clone();
+                got.sort_unstable();
+                assert_eq!(got, want, "{name}: fold {i}");
+            }
+            // The cut boundary closes into loops, and there is one sheet.
+            let chains = s.boundary_chains();
+            assert!(chains.iter().all(|(_, closed)| *closed), "{name}");
+            let outer = s.boundary_loops().iter().filter(|c| c.is_ccw()).count();
+            assert_eq!(outer, 1, "{name}: one connected outline");
+            assert!(s.area_mm2() > 0.0);
+        }
+    }
+
+    #[test]
+    fn moving_a_sheet_keeps_its_area_and_roles() {
+        let s = &templates()[0];
+        let t =
+            s.transformed(kurbo::Affine::translate((100.0, -50.0)) * kurbo::Affine::rotate(1.0));
+        assert!((t.area_mm2() - s.area_mm2()).abs() < 1e-3);
+        assert_eq!(t.faces.len(), s.faces.len());
+        for (a, b) in s.faces.iter().zip(&t.faces) {
+            assert_eq!(a.role, b.role);
+        }
+        assert_eq!(
+            s.face_with_role("frame", FaceRole::Beam),
+            t.face_with_role("frame", FaceRole::Beam)
+        );
+    }
+}
