@@ -1,8 +1,9 @@
 //! The library's layers point one way. Each top-level module of `src/` has
 //! a place in [`LAYERS`], lowest first; a module may use its own layer and
 //! the ones below it, never one above. The checker reads every `use
-//! crate::…` and `crate::…::` path outside comments and test modules (tests
-//! may reach up: they are not part of what the library depends on).
+//! crate::…` and `crate::…::` path outside comments and test modules
+//! (`#[cfg(test)]` blocks and `tests.rs` files may reach up: they are not
+//! part of what the library depends on).
 //!
 //! `cli` is the binary (`src/main.rs` and `src/cli/`): the top, it may use
 //! everything.
@@ -87,6 +88,10 @@ fn back_edges(files: &[(String, String)], layers: &[&str]) -> Vec<String> {
         let Some(module) = module_of(rel) else {
             continue;
         };
+        // A module's `tests.rs` is its unit tests.
+        if rel.ends_with("/tests.rs") {
+            continue;
+        }
         let Some(&own) = rank.get(module.as_str()) else {
             out.push(format!("{rel}: module `{module}` has no layer"));
             continue;

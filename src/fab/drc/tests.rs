@@ -1,0 +1,210 @@
+//! Unit tests.
+use super::*;
+use crate::sheet::{Face, Fold, Hole};
+
+fn face(name: &str, outline: Contour) -> Face {
+    Face {
+        part: "p".into(),
+        name: name.into(),
+        outline,
+        role: None,
+    }
+}
+
+fn sheet(faces: Vec<Face>) -> Sheet {
+    Sheet {
+        design: "t".into(),
+        faces,
+        ..Sheet::default()
+    }
+}
+
+fn rules(s: &Sheet, profile: &Profile) -> Vec<(Rule, String)> {
+    check(s, profile, None)
+        .into_iter()
+        .map(|f| (f.rule, f.message))
+        .collect()
+}
+
+#[test]
+fn a_plain_rectangle_passes() {
+    let s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 10.0))]);
+    assert!(rules(&s, &Profile::default()).is_empty());
+}
+
+#[test]
+fn a_strip_narrower_than_the_minimum_is_measured() {
+    // 0.5 mm wide: passes plain (0.3 mm), fails blade (0.8 mm).
+    let s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 0.5))]);
+    assert!(rules(&s, &Profile::default()).is_empty());
+    let r = rules(&s, &Profile::built_in("blade").unwrap());
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::NarrowFeature);
+    assert!(r[0].1.contains("0.500 mm across"), "{}", r[0].1);
+}
+
+#[test]
+fn a_notch_leaves_its_neck_width() {
+    // A 10 × 10 square with a slit from the top leaving a 0.2 mm neck:
+    // the narrowest width is the slit's 0.2 mm, not the square's 10.
+    let pts = [
+        (0.0, 0.0),
+        (10.0, 0.0),
+        (10.0, 10.0),
+        (5.1, 10.0),
+        (5.1, 2.0),
+        (4.9, 2.0),
+        (4.9, 10.0),
+        (0.0, 10.0),
+    ]
+    .map(|(x, y)| Point::new(x, y));
+    let (w, at) = narrowest(&Contour::polygon(&pts)).unwrap();
+    assert!((w - 0.2).abs() < 1e-9, "{w}");
+    assert!((at.x - 5.0).abs() <= 0.11 && at.y >= 2.0, "{at:?}");
+}
+
+#[test]
+fn a_contour_crossing_itself_through_its_closing_segment_is_found() {
+    // The last segment (back to the start) crosses the second one.
+    let pts = [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
+    let p = self_intersection(&Contour::polygon(&pts)).expect("crossing");
+    assert!(
+        (p.x - 5.0).abs() < 1e-9 && (p.y - 5.0).abs() < 1e-9,
+        "{p:?}"
+    );
+    let square =
+        [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
+    assert!(self_intersection(&Contour::polygon(&square)).is_none());
+}
+
+#[test]
+fn overlapping_faces_are_named_with_their_area() {
+    let s = sheet(vec![
+        face("a", Contour::rect(0.0, 0.0, 10.0, 10.0)),
+        face("b", Contour::rect(8.0, 0.0, 10.0, 10.0)),
+    ]);
+    let f = check(&s, &Profile::default(), None);
+    let o = f.iter().find(|f| f.rule == Rule::Overlap).expect("overlap");
+    assert!(
+        o.message.contains("p.a and p.b share 20.00 mm²"),
+        "{}",
+        o.message
+    );
+    assert_eq!(o.at_mm, (9.0, 5.0));
+}
+
+#[test]
+fn holes_too_small_outside_or_near_the_edge() {
+    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+    let hole = |name: &str, c: Point, r: f64| Hole {
+        part: "p".into(),
+        name: name.into(),
+        face: 0,
+        contour: Contour::circle(c, r),
+    };
+    s.holes.push(hole("tiny", Point::new(10.0, 10.0), 0.1));
+    s.holes.push(hole("away", Point::new(40.0, 10.0), 1.0));
+    s.holes.push(hole("edge", Point::new(1.1, 10.0), 1.0));
+    let r = rules(&s, &Profile::default());
+    assert!(
+        r.iter()
+            .any(|(k, m)| *k == Rule::NarrowFeature && m.contains("`tiny` is 0.200 mm")),
+        "{r:?}"
+    );
+    assert!(
+        r.iter()
+            .any(|(k, m)| *k == Rule::HoleOutsideFace && m.contains("`away`")),
+        "{r:?}"
+    );
+    assert!(
+        r.iter()
+            .any(|(k, m)| *k == Rule::ThinBridge && m.contains("only 0.100 mm")),
+        "{r:?}"
+    );
+    // Under a kerf wider than the hole, a hole that passes the minimum
+    // width is still too small to cut.
+    let wide_kerf = Profile {
+        kerf_mm: 1.0,
+        ..Profile::default()
+    };
+    s.holes.clear();
+    s.holes.push(hole("small", Point::new(10.0, 10.0), 0.4));
+    let r = rules(&s, &wide_kerf);
+    assert!(
+        r.iter()
+            .any(|(k, m)| *k == Rule::Kerf && m.contains("0.800 mm across")),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn folds_must_run_edge_to_edge_and_miss_holes() {
+    let mut s = sheet(vec![
+        face("a", Contour::rect(0.0, 0.0, 10.0, 10.0)),
+        face("b", Contour::rect(10.0, 0.0, 10.0, 10.0)),
+    ]);
+    for f in &mut s.faces {
+        f.outline = Contour::rect(f.outline.bounding_box().x0, 0.0, 10.0, 10.0);
+    }
+    s.folds.push(Fold {
+        a: Point::new(10.0, 0.0),
+        b: Point::new(10.0, 10.0),
+        angle_deg: 90.0,
+        faces: [0, 1],
+        part: "p".into(),
+    });
+    assert!(
+        rules(&s, &Profile::default()).is_empty(),
+        "{:?}",
+        rules(&s, &Profile::default())
+    );
+    // A fold that stops short of the edge.
+    s.folds[0].b = Point::new(10.0, 8.0);
+    let r = rules(&s, &Profile::default());
+    assert!(r.iter().any(|(k, _)| *k == Rule::FoldEnd), "{r:?}");
+    s.folds[0].b = Point::new(10.0, 10.0);
+    // A hole on the fold line.
+    s.holes.push(Hole {
+        part: "p".into(),
+        name: "on".into(),
+        face: 0,
+        contour: Contour::circle(Point::new(10.0, 5.0), 1.0),
+    });
+    let r = rules(&s, &Profile::default());
+    assert!(
+        r.iter()
+            .any(|(k, m)| *k == Rule::FoldCrossesHole && m.contains("`on`")),
+        "{r:?}"
+    );
+}
+
+#[test]
+fn the_sheet_must_fit_the_stock_either_way_round() {
+    let s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 200.0, 100.0))]);
+    let f = |w, h| check(&s, &Profile::default(), Some((w, h)));
+    assert!(f(200.0, 100.0).is_empty());
+    assert!(f(100.0, 200.0).is_empty());
+    let r = f(199.9, 199.9);
+    assert_eq!(r.len(), 1);
+    assert_eq!(r[0].rule, Rule::Stock);
+    assert!(
+        r[0].message.contains("200.0 × 100.0 mm"),
+        "{}",
+        r[0].message
+    );
+}
+
+#[test]
+fn the_gate_passes_warnings_and_stops_errors() {
+    let ok = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 10.0))]);
+    let (plan, findings) = gate(&ok, &Profile::default(), None).unwrap();
+    assert!(findings.is_empty());
+    assert!(!plan.items.is_empty());
+    let e = gate(&ok, &Profile::default(), Some((5.0, 5.0))).unwrap_err();
+    assert_eq!(e.errors.len(), 1);
+    assert!(
+        e.to_string()
+            .starts_with("t: the design-rule check found 1 error(s) for the plain profile"),
+        "{e}"
+    );
+}

@@ -1,0 +1,94 @@
+//! Unit tests of the cut plan.
+use super::*;
+use crate::build::build;
+use crate::input::Design;
+
+fn reference_plan(profile: &str) -> Plan {
+    let b = build(&Design::reference()).unwrap();
+    plan(&b.sheet, &Profile::built_in(profile).unwrap()).unwrap()
+}
+
+#[test]
+fn everything_inside_an_outline_is_cut_before_it() {
+    for profile in ["plain", "laser", "blade"] {
+        let p = reference_plan(profile);
+        let outlines: Vec<(usize, Contour)> = p
+            .items
+            .iter()
+            .enumerate()
+            .filter(|(_, it)| it.what == What::Outline && it.path.closed)
+            .map(|(k, it)| {
+                (
+                    k,
+                    Contour {
+                        vertices: it.path.vertices.clone(),
+                    },
+                )
+            })
+            .collect();
+        assert!(!outlines.is_empty());
+        for (k, it) in p.items.iter().enumerate() {
+            if it.what == What::Outline {
+                continue;
+            }
+            let mid = it.path.start();
+            for (o, c) in &outlines {
+                if c.contains(mid) {
+                    assert!(
+                        k < *o,
+                        "{profile}: {} at {k} after its outline at {o}",
+                        it.what
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_job_counts_what_the_plan_holds() {
+    let p = reference_plan("laser");
+    let closed_cuts = p
+        .items
+        .iter()
+        .filter(|i| i.op == Op::Cut && i.path.closed)
+        .count();
+    assert_eq!(p.stats.closed_contours, closed_cuts);
+    let pierces = p.items.iter().filter(|i| i.op == Op::Cut).count();
+    assert_eq!(p.stats.pierces, pierces);
+    let cut: f64 = p
+        .items
+        .iter()
+        .filter(|i| i.op == Op::Cut)
+        .map(|i| i.path.length_mm())
+        .sum();
+    assert!((p.stats.cut_length_mm - cut).abs() < 1e-6);
+    assert!(p.stats.travel_length_mm <= p.stats.travel_greedy_mm + 1e-9);
+    assert!(p.stats.job_time_s > 0.0);
+}
+
+#[test]
+fn perforations_are_whole_dashes_centred_inside_the_margins() {
+    let prof = Profile::built_in("laser").unwrap();
+    let (c, g, m) = (
+        prof.perforation_cut_mm,
+        prof.perforation_gap_mm,
+        prof.perforation_margin_mm,
+    );
+    let dashes = perforation(Point::new(0.0, 0.0), Point::new(20.0, 0.0), &prof, false);
+    // 18 mm between the margins hold 6 dashes of 2 mm with 1 mm gaps
+    // (17 mm), centred: 0.5 mm extra at each end.
+    assert_eq!(dashes.len(), 6);
+    assert!((dashes[0].0.x - (m + 0.5)).abs() < 1e-9, "{:?}", dashes[0]);
+    assert!(
+        (dashes[5].1.x - (20.0 - m - 0.5)).abs() < 1e-9,
+        "{:?}",
+        dashes[5]
+    );
+    for w in dashes.windows(2) {
+        assert!((w[0].1.x - w[0].0.x - c).abs() < 1e-9);
+        assert!((w[1].0.x - w[0].1.x - g).abs() < 1e-9);
+    }
+    // A fold shorter than both margins gets no dash at all.
+    assert!(perforation(Point::new(0.0, 0.0), Point::new(1.5, 0.0), &prof, false).is_empty());
+}
