@@ -182,7 +182,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let folded = Folded::fold(&sheet);
 
     let clamp = clamp_geometry(&sheet, &folded, &frame_name, &beam)?;
-    let centre_site = format!("{frame_name}.centre");
+    let centre_site = format!("{frame_name}.{}", beam.centre_site);
     let site3 = |name: &str| -> Result<DVec3, BuildError> {
         // The folded net holds the beam straight and unbuckled; once clamped
         // its centre sits midway between the clamps, on the clamp line.

@@ -29,6 +29,9 @@ use crate::sheet::FaceRole;
 use kurbo::Point;
 use serde::{Deserialize, Serialize};
 
+/// The site at the beam centre C, where the actuators meet.
+pub const CENTRE_SITE: &str = "centre";
+
 /// Parameters of the beam frame. Defaults: the reference prototype.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -192,6 +195,7 @@ impl Component for BeamFrame {
                 width_mm: self.beam_width_mm,
                 switches: self.switches,
                 centre_height_mm: self.centre_height_mm(),
+                centre_site: CENTRE_SITE,
             }),
             ..Role::default()
         }
@@ -299,7 +303,7 @@ impl Component for BeamFrame {
         );
 
         p.sites.push((
-            "centre".into(),
+            CENTRE_SITE.into(),
             beam,
             Point::new(c + l0 / 2.0, (y0 + y1) / 2.0),
         ));

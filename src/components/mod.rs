@@ -38,6 +38,10 @@ pub struct BeamRole {
     /// Height of the beam centre (the actuators' common tie point) above
     /// the base once folded, mm.
     pub centre_height_mm: f64,
+    /// The part's site at the beam centre C: once folded the strip buckles,
+    /// so the build places this site midway between the clamps rather than
+    /// on the flat strip.
+    pub centre_site: &'static str,
 }
 
 /// One actuator a part ties: from one site to another, through tie holes.
