@@ -215,3 +215,164 @@ fn output_does_not_depend_on_the_time_zone() {
         );
     }
 }
+
+/// Runs any command that must refuse its input: exit 2, every part of the
+/// message, no panic, nothing written.
+fn refuses(args: &[&str], expect: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cutfold(args, dir.path());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+    for e in expect {
+        assert!(err.contains(e), "{args:?}: {err:?} lacks {e:?}");
+    }
+    assert!(!err.contains("panicked"), "{err}");
+    let left = std::fs::read_dir(dir.path()).unwrap().count();
+    assert_eq!(left, 0, "{args:?} wrote output");
+}
+
+#[test]
+fn non_finite_numbers_are_refused_where_they_were_given() {
+    refuses(
+        &[
+            "period",
+            "--set",
+            r#"joins=[{parent="frame.right",child="contact_right.hinge",fold_deg=90,offset_mm=nan},{parent="frame.left",child="contact_left.hinge",fold_deg=90}]"#,
+        ],
+        &[
+            "--set joins=",
+            "joins[0].offset_mm",
+            "expected a finite number, found NaN",
+        ],
+    );
+    // The value's own key, at its --set, not a neighbour whose range it feeds.
+    refuses(
+        &["build", "--set", "parts.frame.wall_width_mm=nan"],
+        &["--set parts.frame.wall_width_mm=nan: key `parts.frame.wall_width_mm`"],
+    );
+    refuses(
+        &["check", "--set", "supply.current_a=inf"],
+        &["supply.current_a", "finite"],
+    );
+}
+
+#[test]
+fn sweeps_are_bounded_before_any_work() {
+    refuses(
+        &[
+            "sweep",
+            "--vary",
+            "supply.current_a=0:20:1e-6",
+            "--vary",
+            "actuator.length_mm=10:500:1e-5",
+        ],
+        &["--vary supply.current_a=0:20:1e-6", "more than the 5000000"],
+    );
+    refuses(
+        &["sweep", "--vary", "supply.current_a=0:1:1e-300"],
+        &["1.000e300 points"],
+    );
+    refuses(
+        &[
+            "sweep",
+            "--vary",
+            "supply.current_a=0.5:0.7:0.0001",
+            "--vary",
+            "parts.frame.span_mm=39:41:0.01",
+        ],
+        &["points, more than the 20000 a sweep that rebuilds the sheet may have"],
+    );
+    refuses(
+        &["sweep", "--vary", "=0.5:0.6:0.1"],
+        &["--vary =0.5:0.6:0.1", "no valid KEY"],
+    );
+}
+
+#[test]
+fn runaway_runs_and_degenerate_parts_are_refused() {
+    refuses(
+        &["simulate", "--duration", "36000", "--sample", "0.0001"],
+        &["360000000 trace rows, more than the 2000000"],
+    );
+    refuses(
+        &[
+            "period",
+            "--set",
+            r#"parts.anchors.spans=[["frame.centre","frame.centre"]]"#,
+        ],
+        &[
+            "parts.anchors.spans",
+            "0.000 mm long once folded",
+            "at least 10 mm",
+        ],
+    );
+    refuses(
+        &[
+            "build",
+            "--set",
+            "parts.contact_right.corner_radius_mm=1e-12",
+        ],
+        &["corner_radius_mm", "at least 0.05 mm"],
+    );
+    let long = format!("design.name={}", "n".repeat(100_000));
+    refuses(
+        &["build", "--set", &long],
+        &["design.name", "at most 64 characters"],
+    );
+    refuses(
+        &["build", "--set", "material.film=\"a\u{1}b\""],
+        &["material.film", "control character"],
+    );
+    refuses(&["panel", "--copies", "-1"], &["'--copies <COPIES>'", "-1"]);
+    refuses(&["build", "--stock", "-1x300"], &["--stock -1x300", "WxH"]);
+}
+
+#[test]
+fn invalid_utf8_is_located() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut bytes = std::fs::read(template()).unwrap();
+    let at = bytes.iter().position(|&b| b == b'\n').unwrap() + 3;
+    bytes[at] = 0xFF;
+    std::fs::write(dir.path().join("t.toml"), &bytes).unwrap();
+    let o = cutfold(&["period", "t.toml"], dir.path());
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("t.toml:2:3") && err.contains("byte 0xFF"),
+        "{err}"
+    );
+}
+
+#[test]
+fn json_results_go_to_stdout_and_wrote_lines_to_stderr() {
+    let dir = tempfile::tempdir().unwrap();
+    for args in [
+        vec!["build", "--json", "-o", "o"],
+        vec![
+            "sweep",
+            "--vary",
+            "supply.current_a=0.5:0.7:0.05",
+            "--json",
+            "-o",
+            "o",
+        ],
+        vec![
+            "panel",
+            &template(),
+            "--copies",
+            "2",
+            "--set",
+            "supply.current_a=0.58",
+            "--json",
+            "-o",
+            "o",
+        ],
+    ] {
+        let o = cutfold(&args, dir.path());
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("JSON on stdout");
+        assert!(v.is_object(), "{args:?}");
+        assert!(stderr(&o).contains("wrote "), "{args:?}");
+        assert!(!String::from_utf8_lossy(&o.stdout).contains("wrote "));
+    }
+}

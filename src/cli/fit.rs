@@ -6,9 +6,10 @@ use cutfold::model::fit;
 
 /// Fits, writes the constants fragment and the plot, prints the fit.
 pub fn run(args: &FitArgs) -> Result<u8, Fail> {
-    let text = std::fs::read_to_string(&args.data)
-        .map_err(|e| Fail::input(format!("{}: cannot read the data: {e}", args.data)))?;
-    let points = fit::read_csv(&args.data, &text).map_err(Fail::input)?;
+    // Read like a template: bounded in size, invalid UTF-8 located.
+    let data = cutfold::input::Source::from_file(&args.data)
+        .map_err(|e| Fail::input(format!("{e} (the measured data)")))?;
+    let points = fit::read_csv(&args.data, &data.text).map_err(Fail::input)?;
     let built = load(&args.design)?;
     let f =
         fit::fit(&built.inputs, &points).map_err(|e| Fail::input(format!("{}: {e}", args.data)))?;

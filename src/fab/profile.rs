@@ -178,22 +178,21 @@ impl Profile {
         if let Some(p) = Profile::built_in(name_or_path) {
             return Ok(p);
         }
-        let text = std::fs::read_to_string(name_or_path).map_err(|_| InputError::Value {
-            at: Location {
-                file: "--profile".into(),
-                line: None,
-                column: None,
-            },
-            key: "profile".into(),
-            message: format!(
-                "{name_or_path:?} is neither a built-in profile ({}) nor a readable TOML file",
-                BUILT_IN.join(", ")
-            ),
-        })?;
-        let src = crate::input::Source {
-            name: name_or_path.to_string(),
-            text,
-        };
+        if !std::path::Path::new(name_or_path).is_file() {
+            return Err(InputError::Value {
+                at: Location {
+                    file: "--profile".into(),
+                    line: None,
+                    column: None,
+                },
+                key: "profile".into(),
+                message: format!(
+                    "{name_or_path:?} is neither a built-in profile ({}) nor a readable TOML file",
+                    BUILT_IN.join(", ")
+                ),
+            });
+        }
+        let src = crate::input::Source::from_file(name_or_path)?;
         crate::input::read(&src, Profile::check)
     }
 

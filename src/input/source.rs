@@ -10,6 +10,9 @@ pub const REFERENCE_TEMPLATE: &str = include_str!("../../templates/oscillator.to
 /// The name the built-in template reports in messages.
 pub const REFERENCE_NAME: &str = "<built-in templates/oscillator.toml>";
 
+/// Largest template, profile or constants file read, bytes.
+pub const MAX_FILE_BYTES: u64 = 1 << 20;
+
 /// A template's text and the name to report it by.
 #[derive(Clone, Debug)]
 pub struct Source {
@@ -22,14 +25,56 @@ pub struct Source {
 impl Source {
     /// Reads a template file.
     pub fn from_file(path: &str) -> Result<Source, InputError> {
-        let text = std::fs::read_to_string(path).map_err(|source| InputError::Read {
+        let read_error = |source| InputError::Read {
             file: path.to_string(),
             source,
-        })?;
-        Ok(Source {
-            name: path.to_string(),
-            text,
-        })
+        };
+        let meta = std::fs::metadata(path).map_err(read_error)?;
+        if meta.len() > MAX_FILE_BYTES {
+            return Err(InputError::Syntax {
+                at: Location {
+                    file: path.to_string(),
+                    line: None,
+                    column: None,
+                },
+                message: format!(
+                    "the file is {} bytes, more than the {MAX_FILE_BYTES} a template or profile may have",
+                    meta.len()
+                ),
+            });
+        }
+        let bytes = std::fs::read(path).map_err(read_error)?;
+        Source::from_bytes(path, bytes)
+    }
+
+    /// A template from raw bytes, named `name`: invalid UTF-8 is an error
+    /// at its line and column, naming the byte.
+    pub fn from_bytes(name: &str, bytes: Vec<u8>) -> Result<Source, InputError> {
+        match String::from_utf8(bytes) {
+            Ok(text) => Ok(Source {
+                name: name.to_string(),
+                text,
+            }),
+            Err(e) => {
+                let good = e.utf8_error().valid_up_to();
+                let bytes = e.as_bytes();
+                let before = String::from_utf8_lossy(&bytes[..good]);
+                let line = before.matches('\n').count() + 1;
+                let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                Err(InputError::Syntax {
+                    at: Location {
+                        file: name.to_string(),
+                        line: Some(line),
+                        column: Some(column),
+                    },
+                    message: format!(
+                        "not UTF-8 text: byte 0x{:02X} (byte {} of the file)",
+                        bytes[good],
+                        good + 1
+                    ),
+                })
+            }
+        }
     }
 
     /// The built-in reference oscillator.
@@ -182,6 +227,15 @@ mod tests {
             name: "t.toml".into(),
             text: text.into(),
         }
+    }
+
+    #[test]
+    fn invalid_utf8_names_its_line_column_and_byte() {
+        let e = Source::from_bytes("t.toml", b"a = 1\nb = \"x\xFFy\"\n".to_vec()).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "t.toml:2:7: TOML syntax error: not UTF-8 text: byte 0xFF (byte 13 of the file)"
+        );
     }
 
     #[test]

@@ -47,6 +47,9 @@ pub struct Fit {
     pub tau_s: f64,
 }
 
+/// Most measured points a fit reads.
+pub const MAX_POINTS: usize = 10_000;
+
 /// Reads `current_a,period_s` columns (more allowed, any order) from CSV.
 pub fn read_csv(name: &str, text: &str) -> Result<Vec<Point>, InputError> {
     let at = |line: Option<usize>| Location {
@@ -85,6 +88,12 @@ pub fn read_csv(name: &str, text: &str) -> Result<Vec<Point>, InputError> {
             message: e.to_string(),
         })?;
         let line = rec.position().map_or(0, |p| p.line() as usize);
+        if points.len() == MAX_POINTS {
+            return Err(InputError::Data {
+                at: at(Some(line)),
+                message: format!("more than {MAX_POINTS} measured points; fit a sample of them"),
+            });
+        }
         let cell = |i: usize, what: &str| -> Result<f64, InputError> {
             let s = rec.get(i).unwrap_or("");
             let v: f64 = s.parse().map_err(|_| InputError::Data {
