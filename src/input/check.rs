@@ -67,11 +67,15 @@ pub fn check(d: &Design) -> Result<(), Invalid> {
         ));
     }
     for name in d.parts.keys() {
-        let ok = !name.is_empty()
-            && name.chars().count() <= MAX_NAME_CHARS
-            && name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_');
+        // Parts of included templates carry their include's prefix:
+        // `osc.frame`. Each name in the path is a plain name.
+        let ok = name.split('.').all(|seg| {
+            !seg.is_empty()
+                && seg.chars().count() <= MAX_NAME_CHARS
+                && seg
+                    .chars()
+                    .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
+        });
         if !ok {
             return Err(Invalid::new(
                 format!("parts.{name}"),

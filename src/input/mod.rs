@@ -8,6 +8,8 @@
 //! dotted key path.
 
 mod check;
+pub mod expr;
+pub mod include;
 mod range;
 mod schema;
 mod set;
@@ -56,15 +58,38 @@ pub fn load_with(
         key: e.key,
         message: e.message,
     };
+    // Includes first (their messages located like any other key), then
+    // expressions over the whole expanded design.
+    let mut stack = vec![source.name.clone()];
+    let expanded = include::expand(table, source, &mut stack).map_err(|e| match e {
+        InputError::Value { at, key, message } if at.file == source.name && at.line.is_none() => {
+            error(Invalid { key, message })
+        }
+        e => e,
+    })?;
+    let mut table = expanded.table;
+    expr::evaluate(&mut table).map_err(error)?;
     finite(&toml::Value::Table(table.clone()), "").map_err(error)?;
-    let design: Design =
-        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+    let read = |t: toml::Table| -> Result<Design, InputError> {
+        serde_path_to_error::deserialize(toml::Value::Table(t)).map_err(|e| {
             error(Invalid::new(
                 e.path().to_string(),
                 e.inner().message().trim().to_string(),
             ))
-        })?;
+        })
+    };
+    let mut design = read(table)?;
     check(&design).map_err(error)?;
+    for u in expanded.units {
+        let mut unit = read(u.sections)?;
+        // A unit holds sections only: its parts are in the whole design.
+        unit.parts.clear();
+        unit.joins.clear();
+        design.units.push(Unit {
+            prefix: u.prefix,
+            design: Box::new(unit),
+        });
+    }
     Ok(design)
 }
 

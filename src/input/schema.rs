@@ -35,6 +35,50 @@ pub struct Design {
     /// How parts join, in placement order.
     #[serde(default)]
     pub joins: Vec<JoinSpec>,
+    /// Ports this design offers when it is included in another:
+    /// `name = "part.port"`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub ports: BTreeMap<String, String>,
+    /// Named numbers that expressions may use by their bare name.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub params: BTreeMap<String, f64>,
+    /// The included templates, with the sections that hold for the parts
+    /// under each prefix (empty for a design without includes).
+    #[serde(skip)]
+    pub units: Vec<Unit>,
+}
+
+/// An included template: its prefix and its own sections (supply,
+/// actuator, environment, ...) for the parts under that prefix.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unit {
+    /// The include's part name, e.g. `osc` (nested: `outer.osc`).
+    pub prefix: String,
+    /// Its design-level sections (no parts or joins).
+    pub design: Box<Design>,
+}
+
+impl Design {
+    /// The sections that hold for part `part`: those of the innermost
+    /// include whose prefix it carries, else the design's own.
+    #[must_use]
+    pub fn sections_for(&self, part: &str) -> &Design {
+        self.units
+            .iter()
+            .filter(|u| part.starts_with(&format!("{}.", u.prefix)))
+            .max_by_key(|u| u.prefix.len())
+            .map_or(self, |u| &u.design)
+    }
+
+    /// The include prefix of part `part` (`""` outside any include).
+    #[must_use]
+    pub fn prefix_of(&self, part: &str) -> &str {
+        self.units
+            .iter()
+            .filter(|u| part.starts_with(&format!("{}.", u.prefix)))
+            .max_by_key(|u| u.prefix.len())
+            .map_or("", |u| u.prefix.as_str())
+    }
 }
 
 impl Design {

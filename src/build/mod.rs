@@ -1,0 +1,383 @@
+//! The pipeline from a [`Design`] to an annotated sheet:
+//! template -> components -> net -> folded state -> model.
+//!
+//! ```
+//! let src = cutfold::input::Source::reference();
+//! let design = cutfold::input::load(&src, &[]).unwrap();
+//! let built = cutfold::build::build(&design).unwrap();
+//! let t = built.prediction.t_osc_s.unwrap();
+//! assert!((t - 4.255).abs() < 0.01);
+//! ```
+
+mod clamp;
+
+use crate::components::{self, ActuatorTie, AnyComponent, BeamRole, Context};
+use crate::compose::{Assembly, Part};
+use crate::error::BuildError;
+use crate::folded::Folded;
+use crate::geom::Contour;
+use crate::input::Design;
+use crate::model::{self, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
+use crate::sheet::{Label, Layer, Sheet};
+use clamp::clamp_geometry;
+use glam::DVec3;
+use kurbo::Point;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One actuator as built.
+#[derive(Clone, Debug, Serialize)]
+pub struct ActuatorSpan {
+    /// Site at the beam end (`part.site`).
+    pub from: String,
+    /// Site at the contact end.
+    pub to: String,
+    /// Distance between the anchors in the folded state, mm.
+    pub length_mm: f64,
+}
+
+/// Quantities read off the folded sheet.
+#[derive(Clone, Debug, Serialize)]
+pub struct FoldedReport {
+    /// Clamp span the walls give the beam, mm.
+    pub clamp_span_mm: f64,
+    /// Actuators between their anchors.
+    pub actuators: Vec<ActuatorSpan>,
+    /// Beam precompression L0 − S, mm.
+    pub precompression_mm: f64,
+    /// Arch rise h, mm.
+    pub rise_mm: f64,
+    /// LED sites on LED panels (0 without a panel).
+    pub led_sites: usize,
+    /// LED sites of array 1 (switch 1) and array 2 (switch 2).
+    pub led_arrays: [usize; 2],
+}
+
+/// A built design: sheet, folded state and prediction.
+#[derive(Clone, Debug)]
+pub struct Built {
+    /// The design as loaded.
+    pub design: Design,
+    /// Part parameters with every default filled in, by part name.
+    pub parts: BTreeMap<String, serde_json::Value>,
+    /// The flat net, annotated.
+    pub sheet: Sheet,
+    /// Face transforms of the folded state.
+    pub folded: Folded,
+    /// What the folded state gives the model.
+    pub folded_report: FoldedReport,
+    /// Model inputs.
+    pub inputs: Inputs,
+    /// Model output.
+    pub prediction: Prediction,
+    /// Every oscillator of a design made of several (the first is the one
+    /// `inputs` and `prediction` describe); empty for a single one.
+    pub oscillators: Vec<Oscillator>,
+}
+
+/// A composition error tied to the key that caused it, so the user is
+/// pointed at the join or part in the template. Overlaps stay what they are
+/// (a finding about the layout, not about one key).
+fn at_key(key: String, e: BuildError) -> BuildError {
+    match e {
+        BuildError::Overlap(_) | BuildError::Parameter { .. } => e,
+        e => BuildError::Parameter {
+            key,
+            message: e.to_string(),
+        },
+    }
+}
+
+/// Shortest actuator a design may tie, mm (the shortest CSCP the model's
+/// constants are known for).
+pub const MIN_ACTUATOR_MM: f64 = 10.0;
+
+/// One oscillator (or switch) of a design: the part that holds its beam,
+/// what its folded sheet gives the model, and its prediction. A design made
+/// of several oscillators has one each.
+#[derive(Clone, Debug)]
+pub struct Oscillator {
+    /// The part that holds the beam (e.g. `osc1.frame`).
+    pub part: String,
+    /// The include it belongs to (`""` for the design's own).
+    pub prefix: String,
+    /// What the folded state gives its model.
+    pub folded_report: FoldedReport,
+    /// Its model inputs.
+    pub inputs: Inputs,
+    /// Its prediction.
+    pub prediction: Prediction,
+}
+
+/// Builds the sheet and its prediction.
+pub fn build(design: &Design) -> Result<Built, BuildError> {
+    let mut parts: Vec<(String, Box<dyn AnyComponent>)> = Vec::new();
+    for (name, table) in &design.parts {
+        parts.push((name.clone(), components::read(name, table)?));
+    }
+    // Every part that holds a beam is an oscillator; one per include.
+    let beams: Vec<(String, BeamRole)> = parts
+        .iter()
+        .filter_map(|(n, c)| c.role().beam.map(|b| (n.clone(), b)))
+        .collect();
+    if beams.is_empty() {
+        return Err(BuildError::Parameter {
+            key: "parts".into(),
+            message: "a design needs a part that holds the beam (kind beam-frame), found 0".into(),
+        });
+    }
+    for (i, (n, _)) in beams.iter().enumerate() {
+        let prefix = design.prefix_of(n);
+        if let Some((m, _)) = beams[..i]
+            .iter()
+            .find(|(m, _)| design.prefix_of(m) == prefix)
+        {
+            return Err(BuildError::Parameter {
+                key: format!("parts.{n}"),
+                message: format!(
+                    "a design needs exactly one part that holds the beam, found 2 ({m} and {n}); a design of several oscillators includes each as a template"
+                ),
+            });
+        }
+    }
+    let primary = beams[0].clone();
+    // The beam a part works with: its own include's, else the first.
+    let beam_of = |part: &str| -> &(String, BeamRole) {
+        let prefix = design.prefix_of(part);
+        beams
+            .iter()
+            .find(|(n, _)| design.prefix_of(n) == prefix)
+            .unwrap_or(&beams[0])
+    };
+    let ctx_of = |part: &str| {
+        let d = design.sections_for(part);
+        let a = &d.actuator;
+        Context {
+            actuator_length_mm: [a.length_mm, a.second_length_mm.unwrap_or(a.length_mm)],
+            thickness_mm: d.material.thickness_mm,
+            actuator_height_mm: beam_of(part).1.centre_height_mm,
+        }
+    };
+    let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
+    let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
+    let mut ties: Vec<(String, Vec<ActuatorTie>)> = Vec::new();
+    let mut led = [0usize; 2];
+    // The first beam's part first: it is the root of the sheet.
+    parts.sort_by_key(|(n, _)| *n != primary.0);
+    for (name, c) in &parts {
+        let ctx = ctx_of(name);
+        resolved.insert(name.clone(), c.params_json());
+        c.validate(&ctx)
+            .map_err(|e| components::param_error(name, e))?;
+        let role = c.role();
+        if !role.actuators.is_empty() {
+            ties.push((name.clone(), role.actuators));
+        }
+        led[0] += role.led_sites[0];
+        led[1] += role.led_sites[1];
+        built_parts.insert(name.clone(), c.build(&ctx));
+    }
+
+    let root = built_parts
+        .remove(&primary.0)
+        .expect("the beam's part is built");
+    let mut asm = Assembly::new(&primary.0, root);
+    for (i, j) in design.joins.iter().enumerate() {
+        // Part names of included templates hold dots; ports never do.
+        let (pp, pport) = j.parent.rsplit_once('.').unwrap_or((&j.parent, ""));
+        let (cp, cport) = j.child.rsplit_once('.').unwrap_or((&j.child, ""));
+        let child = built_parts
+            .remove(cp)
+            .ok_or_else(|| BuildError::Parameter {
+                key: format!("joins[{i}].child"),
+                message: if asm.part_names().contains(&cp) {
+                    format!("part `{cp}` is already placed; each part joins once")
+                } else {
+                    format!("no part named `{cp}` in [parts]")
+                },
+            })?;
+        asm.attach(pp, pport, cp, child, cport, j.fold_deg, j.offset_mm)
+            .map_err(|e| at_key(format!("joins[{i}]"), e))?;
+    }
+    for (name, part) in &built_parts {
+        if !part.faces.is_empty() {
+            return Err(BuildError::Parameter {
+                key: format!("parts.{name}"),
+                message: format!("part `{name}` is not joined to the sheet: add a [[joins]] entry"),
+            });
+        }
+    }
+    // Sites a part names resolve inside its own include first, so an
+    // included template's `frame.centre` is its own frame's.
+    let known: Vec<String> = asm.sites().into_iter().map(|s| s.name).collect();
+    let site_of = |part: &str, site: &str| -> String {
+        let prefix = design.prefix_of(part);
+        let local = format!("{prefix}.{site}");
+        if !prefix.is_empty() && known.contains(&local) {
+            local
+        } else {
+            site.to_string()
+        }
+    };
+    let mut spans: Vec<(String, [String; 2])> = Vec::new();
+    for (part, part_ties) in &ties {
+        let mut done: Vec<String> = Vec::new();
+        for t in part_ties {
+            let ends = [site_of(part, &t.from), site_of(part, &t.to)];
+            for site in &ends {
+                if done.contains(site) {
+                    continue;
+                }
+                let r = t.hole_diameter_mm / 2.0;
+                asm.add_hole_at_site("tie", site, |p| Contour::circle(p, r))
+                    .map_err(|e| at_key(format!("parts.{part}.spans"), e))?;
+                done.push(site.clone());
+            }
+            spans.push((part.clone(), ends));
+        }
+    }
+    let mut sheet = asm.build(&design.design.name).map_err(|e| match e {
+        BuildError::FoldNotOnEdge { ref part, .. } => at_key(format!("parts.{part}"), e),
+        e => e,
+    })?;
+    let folded = Folded::fold(&sheet);
+
+    // The folded net holds each beam straight and unbuckled; once clamped
+    // its centre sits midway between the clamps, on the clamp line.
+    let mut clamps = BTreeMap::new();
+    let mut centres = BTreeMap::new();
+    for (name, beam) in &beams {
+        let c = clamp_geometry(&sheet, &folded, name, beam)?;
+        centres.insert(
+            format!("{name}.{}", beam.centre_site),
+            c.root + c.dir * (c.span_mm / 2.0),
+        );
+        clamps.insert(name.clone(), c);
+    }
+    let site3 = |name: &str| -> Result<DVec3, BuildError> {
+        if let Some(p) = centres.get(name) {
+            return Ok(*p);
+        }
+        let s = sheet
+            .site(name)
+            .ok_or_else(|| BuildError::UnknownSite(name.to_string()))?;
+        Ok(folded.point(s.face, s.at))
+    };
+    let mut oscillators = Vec::new();
+    for (name, beam) in &beams {
+        let mut actuators = Vec::new();
+        for (part, [from, to]) in &spans {
+            if beam_of(part).0 != *name {
+                continue;
+            }
+            let d = site3(from)?.distance(site3(to)?);
+            if d < MIN_ACTUATOR_MM {
+                return Err(BuildError::Parameter {
+                    key: format!("parts.{part}.spans"),
+                    message: format!(
+                        "the actuator from {from} to {to} is {d:.3} mm long once folded; an actuator needs at least {MIN_ACTUATOR_MM} mm"
+                    ),
+                });
+            }
+            actuators.push(ActuatorSpan {
+                from: from.clone(),
+                to: to.clone(),
+                length_mm: d,
+            });
+        }
+        if actuators.is_empty() {
+            return Err(BuildError::Parameter {
+                key: "parts".into(),
+                message: format!(
+                    "the beam of {name} needs an actuator-anchors part with at least one span"
+                ),
+            });
+        }
+        let sections = design.sections_for(name);
+        let clamp_span = clamps[name].span_mm;
+        let geometry = BeamGeometry {
+            span_mm: clamp_span,
+            flat_length_mm: beam.flat_length_mm,
+            width_mm: beam.width_mm,
+            thickness_mm: sections.material.thickness_mm,
+            youngs_modulus_mpa: sections.material.youngs_modulus_mpa,
+        };
+        let l1 = actuators[0].length_mm;
+        let l2 = actuators.get(1).map_or(l1, |s| s.length_mm);
+        let derived = DerivedGeometry {
+            actuator_length_mm: [l1, l2],
+            switches: beam.switches.min(actuators.len() as u32),
+            beam: geometry,
+        };
+        let inputs = model::resolve(sections, &derived);
+        let prediction = model::predict(&inputs);
+        oscillators.push(Oscillator {
+            part: name.clone(),
+            prefix: design.prefix_of(name).to_string(),
+            folded_report: FoldedReport {
+                clamp_span_mm: clamp_span,
+                actuators,
+                precompression_mm: geometry.precompression_mm(),
+                rise_mm: geometry.rise_mm(),
+                led_sites: 0,
+                led_arrays: [0, 0],
+            },
+            inputs,
+            prediction,
+        });
+    }
+    let first = oscillators[0].clone();
+    annotate(&mut sheet, design, &oscillators);
+    let mut folded_report = first.folded_report;
+    folded_report.led_sites = led[0] + led[1];
+    folded_report.led_arrays = led;
+    Ok(Built {
+        design: design.clone(),
+        parts: resolved,
+        folded_report,
+        sheet,
+        folded,
+        inputs: first.inputs,
+        prediction: first.prediction,
+        oscillators: if oscillators.len() > 1 {
+            oscillators
+        } else {
+            Vec::new()
+        },
+    })
+}
+
+/// Writes the prediction onto the ANNOTATE layer, below the sheet: the
+/// verdict, and with several oscillators one verdict each.
+fn annotate(sheet: &mut Sheet, design: &Design, oscillators: &[Oscillator]) {
+    let bb = sheet.bounding_box();
+    let h = 3.0;
+    let mut lines = vec![format!(
+        "{} - cutfold {} - {}, {} mm",
+        design.design.name,
+        env!("CARGO_PKG_VERSION"),
+        design.material.film,
+        design.material.thickness_mm
+    )];
+    for o in oscillators {
+        let verdict = model::text::verdict(&o.inputs, &o.prediction, "");
+        for (k, line) in verdict.lines().enumerate() {
+            lines.push(if oscillators.len() > 1 && k == 0 {
+                format!("{}: {line}", o.prefix)
+            } else {
+                line.to_string()
+            });
+        }
+    }
+    for (k, text) in lines.into_iter().enumerate() {
+        sheet.labels.push(Label {
+            text,
+            at: Point::new(bb.x0, bb.y0 - 6.0 - k as f64 * (h * 1.6)),
+            height_mm: h,
+            layer: Layer::Annotate,
+        });
+    }
+}
+
+#[cfg(test)]
+mod tests;
