@@ -421,7 +421,7 @@ mod tests {
     #[test]
     fn every_template_sheet_is_a_valid_net() {
         let sheets = templates();
-        assert_eq!(sheets.len(), 6);
+        assert_eq!(sheets.len(), 7);
         for s in &sheets {
             let name = &s.design;
             for f in &s.faces {

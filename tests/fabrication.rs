@@ -176,13 +176,13 @@ fn seeded_faults_are_caught_with_the_component() {
     );
 
     // A slot narrower than the blade's minimum.
-    let b = common::template(&tpl("swimmer"), &["parts.frame.slot_width_mm=0.5"]);
+    let b = common::template(&tpl("swimmer"), &["parts.osc.frame.slot_width_mm=0.5"]);
     let f = drc::check(&b.sheet, &Profile::built_in("blade").unwrap(), None);
     let hit = f
         .iter()
         .find(|f| f.rule == "narrow-feature")
         .expect("narrow slot found");
-    assert_eq!(hit.part, "frame");
+    assert_eq!(hit.part, "osc.frame");
     assert_eq!(hit.severity, Severity::Error);
     assert!(
         hit.message.contains("guide_slot") && hit.message.contains("0.8"),

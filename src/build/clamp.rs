@@ -44,11 +44,15 @@ pub(super) fn clamp_geometry(
             message: "the beam has no fold with its root tab to clamp it".into(),
         })?;
     let root = folded.point(beam, fold.a.midpoint(fold.b));
-    // Beam axis: from the root fold toward the far end in the flat, folded.
-    let tip = folded.point(
-        beam,
-        fold.a.midpoint(fold.b) + kurbo::Vec2::new(params.flat_length_mm, 0.0),
-    );
+    // Beam axis: across the root fold, into the beam face (whichever way
+    // the part was turned on the sheet), folded.
+    let mid = fold.a.midpoint(fold.b);
+    let along = (fold.b - fold.a).normalize();
+    let mut across = kurbo::Vec2::new(-along.y, along.x);
+    if !sheet.faces[beam].outline.contains(mid + across * 0.01) {
+        across = -across;
+    }
+    let tip = folded.point(beam, mid + across * params.flat_length_mm);
     let dir = (tip - root).normalize();
     let n2 = folded.normal(wall2);
     let p2 = folded.point(wall2, sheet.faces[wall2].outline.vertices[0].p);

@@ -182,7 +182,22 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         .remove(&primary.0)
         .expect("the beam's part is built");
     let mut asm = Assembly::new(&primary.0, root);
-    for (i, j) in design.joins.iter().enumerate() {
+    // Joins in the order written, except that one waits until its parent
+    // is placed: an included design's own joins may come before the join
+    // that places its root.
+    let mut pending: Vec<usize> = (0..design.joins.len()).collect();
+    while !pending.is_empty() {
+        let placed = asm.part_names();
+        let parent_of = |i: usize| {
+            let j = &design.joins[i];
+            j.parent.rsplit_once('.').map_or(j.parent.as_str(), |p| p.0)
+        };
+        let k = pending
+            .iter()
+            .position(|&i| placed.contains(&parent_of(i)))
+            .unwrap_or(0);
+        let i = pending.remove(k);
+        let j = &design.joins[i];
         // Part names of included templates hold dots; ports never do.
         let (pp, pport) = j.parent.rsplit_once('.').unwrap_or((&j.parent, ""));
         let (cp, cport) = j.child.rsplit_once('.').unwrap_or((&j.child, ""));

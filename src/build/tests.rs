@@ -52,7 +52,7 @@ fn a_design_needs_exactly_one_part_that_holds_the_beam() {
 
 #[test]
 fn an_unknown_kind_lists_the_registry() {
-    let d = design(&["parts.frame.kind=\"bridge\""]);
+    let d = design(&["parts.frame.kind=\"trestle\""]);
     let (key, message) = key_of(build(&d).unwrap_err());
     assert_eq!(key, "parts.frame.kind");
     for k in crate::components::kinds() {

@@ -239,4 +239,5 @@ registry! {
     stabilizer::Stabilizer,
     led_panel::LedPanel,
     agitator::Agitator,
+    bridge::Bridge,
 }

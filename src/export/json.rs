@@ -46,7 +46,7 @@ pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
             .map(|h| h.contour.perimeter_mm())
             .sum::<f64>();
     let parameters = parameters(built);
-    let v = json!({
+    let mut v = json!({
         "design": built.design.design.name,
         "tool": {"name": "cutfold", "version": env!("CARGO_PKG_VERSION")},
         "sheet": {
@@ -67,6 +67,23 @@ pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
         },
         "parameters": parameters,
     });
+    // A design of several oscillators reports each one.
+    if !built.oscillators.is_empty() {
+        v["oscillators"] = built
+            .oscillators
+            .iter()
+            .map(|o| {
+                json!({
+                    "part": o.part,
+                    "prefix": o.prefix,
+                    "verdict": crate::model::text::headline(&o.inputs, &o.prediction),
+                    "period": o.prediction,
+                    "model_inputs": o.inputs,
+                    "folded": o.folded_report,
+                })
+            })
+            .collect();
+    }
     round(v)
 }
 

@@ -155,6 +155,9 @@ pub fn expand(
         .iter()
         .filter_map(|k| table.get(*k).map(|v| (k.to_string(), v.clone())))
         .collect();
+    // What passes down to the includes: plain values only. An expression
+    // is evaluated in the design that writes it, over its own names.
+    let passed_down = without_expressions(&own_sections);
     let mut out = Expanded::default();
     let mut flat_parts: toml::Table = own_parts.into_iter().collect();
     let mut joins: Vec<toml::Value> = Vec::new();
@@ -252,7 +255,7 @@ pub fn expand(
         }
         // Sections: the template's, then ours, then the include's `set`.
         let set_parts = set_table.remove("parts");
-        merge(&mut sub_table, own_sections.clone());
+        merge(&mut sub_table, passed_down.clone());
         merge(&mut sub_table, set_table);
         if let Some(p) = set_parts {
             let mut t = toml::Table::new();
@@ -339,8 +342,9 @@ pub fn expand(
             }
         }
     }
-    // The first include's sections under ours: ours already won in it.
+    // The first include's sections under ours (with our expressions).
     let mut flat = first_sections.unwrap_or_default();
+    merge(&mut flat, own_sections);
     for (k, v) in table {
         if !SECTIONS.contains(&k.as_str()) {
             flat.insert(k, v);
@@ -377,6 +381,18 @@ fn resolve_port(
             )),
         },
     }
+}
+
+fn without_expressions(t: &toml::Table) -> toml::Table {
+    t.iter()
+        .filter_map(|(k, v)| match v {
+            toml::Value::String(s) if s.trim_start().starts_with('=') => None,
+            toml::Value::Table(inner) => {
+                Some((k.clone(), toml::Value::Table(without_expressions(inner))))
+            }
+            v => Some((k.clone(), v.clone())),
+        })
+        .collect()
 }
 
 fn prefix_join(mut j: toml::Value, prefix: &str) -> toml::Value {

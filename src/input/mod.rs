@@ -45,6 +45,33 @@ pub fn load_with(
         merge(&mut table, t);
     }
     let origins = Origins::new(source, fragments, sets)?;
+    // A --set into a part the design does not have is a typo, unless the
+    // same overrides give that new part its kind.
+    let parts: Vec<String> = table
+        .get("parts")
+        .and_then(|p| p.as_table())
+        .map(|t| t.keys().cloned().collect())
+        .unwrap_or_default();
+    for (key, arg) in &origins.sets {
+        let Some(rest) = key.strip_prefix("parts.") else {
+            continue;
+        };
+        let part = rest.split('.').next().unwrap_or("");
+        let gives_kind = origins
+            .sets
+            .iter()
+            .any(|(k, _)| *k == format!("parts.{part}.kind") || *k == format!("parts.{part}"));
+        if !parts.iter().any(|p| p == part) && !gives_kind {
+            return Err(InputError::Value {
+                at: set_location(arg),
+                key: format!("parts.{part}"),
+                message: format!(
+                    "this design has no part `{part}` (it has: {}; parts of an included template are named through it, e.g. parts.osc.frame)",
+                    parts.join(", ")
+                ),
+            });
+        }
+    }
     for (key, arg) in &origins.sets {
         let (_, value) = parse_set(arg)?;
         insert_path(&mut table, key, value).map_err(|message| InputError::Value {
@@ -123,6 +150,8 @@ fn finite(v: &toml::Value, key: &str) -> Result<(), Invalid> {
 #[derive(Clone, Debug)]
 pub struct Origins<'a> {
     source: &'a Source,
+    /// Included templates by prefix, innermost (longest) first.
+    includes: Vec<(String, Source)>,
     fragments: Vec<(&'a Source, Vec<String>)>,
     /// `(key, whole argument)` of each `--set`, in order.
     sets: Vec<(String, String)>,
@@ -148,8 +177,16 @@ impl<'a> Origins<'a> {
             let (key, _) = parse_set(arg)?;
             set_keys.push((key, arg.clone()));
         }
+        // The includes, for keys whose value comes from one of them.
+        let mut includes = parse(source)
+            .ok()
+            .and_then(|(_, t)| include::expand(t, source, &mut vec![source.name.clone()]).ok())
+            .map(|e| e.sources)
+            .unwrap_or_default();
+        includes.sort_by_key(|(p, _)| std::cmp::Reverse(p.len()));
         Ok(Origins {
             source,
+            includes,
             fragments: frags,
             sets: set_keys,
         })
@@ -160,6 +197,7 @@ impl<'a> Origins<'a> {
     pub fn template_only(source: &'a Source) -> Origins<'a> {
         Origins {
             source,
+            includes: Vec::new(),
             fragments: Vec::new(),
             sets: Vec::new(),
         }
@@ -194,11 +232,41 @@ impl<'a> Origins<'a> {
                 }
             }
         }
+        // A part of an included template: in its file, unless the
+        // including template itself writes that very key.
+        if !holds(self.source, key) {
+            for (prefix, src) in &self.includes {
+                if let Some(rest) = key.strip_prefix(&format!("parts.{prefix}.")) {
+                    let inner = format!("parts.{rest}");
+                    if holds(src, &inner) {
+                        if let Ok(sp) = toml::de::DeTable::parse(&src.text) {
+                            return locate(src, find_span(&sp, &inner));
+                        }
+                    }
+                }
+            }
+        }
         match toml::de::DeTable::parse(&self.source.text) {
             Ok(spans) => locate(self.source, find_span(&spans, key)),
             Err(_) => locate(self.source, None),
         }
     }
+}
+
+/// Whether `source` writes `key` itself (every segment of the path).
+fn holds(source: &Source, key: &str) -> bool {
+    let Ok((_, t)) = parse(source) else {
+        return false;
+    };
+    let mut v = toml::Value::Table(t);
+    for seg in key.split('.') {
+        let name = seg.split('[').next().unwrap_or(seg);
+        match v.get(name) {
+            Some(inner) => v = inner.clone(),
+            None => return false,
+        }
+    }
+    true
 }
 
 /// Builds a value error for `key` in `source`, located at its line and
