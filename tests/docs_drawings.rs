@@ -2,8 +2,8 @@
 //! checked like golden files (regenerate with CUTFOLD_BLESS=1).
 
 use cutfold::components::{
-    agitator::Agitator, beam_frame::BeamFrame, biased_contact::BiasedContact, led_panel::LedPanel,
-    paddle::Paddle, stabilizer::Stabilizer, Component, Context,
+    agitator::Agitator, beam_frame::BeamFrame, biased_contact::BiasedContact, bridge::Bridge,
+    led_panel::LedPanel, paddle::Paddle, stabilizer::Stabilizer, Component, Context,
 };
 use cutfold::compose::{Assembly, Part};
 use cutfold::export::{svg, Options};
@@ -36,6 +36,7 @@ fn component_drawings_are_current() {
         drawing("stabilizer", Stabilizer::default().build(&ctx)),
         drawing("led-panel", LedPanel::default().build(&ctx)),
         drawing("agitator", Agitator::default().build(&ctx)),
+        drawing("bridge", Bridge::default().build(&ctx)),
     ] {
         let path = dir.join(&name);
         if bless {

@@ -236,3 +236,38 @@ fn exposed_ports_and_overrides_name_what_exists() {
         &["parts.osc.template", "no template \"oscilator\""],
     );
 }
+
+#[test]
+fn a_design_script_composes_the_same_sheet_as_the_template() {
+    use cutfold::input::{load, Source};
+    let src = Source::built_in("oscillator").unwrap();
+    let osc = load(&src, &[]).unwrap();
+    let slower = load(&src, &["supply.current_a=0.58".into()]).unwrap();
+    let mut d = osc.clone();
+    d.parts.clear();
+    d.joins.clear();
+    d.ports.clear();
+    d.design.name = "twin-oscillator".into();
+    d.include("osc1", &osc);
+    d.include("osc2", &slower);
+    d.set_part(
+        "bridge",
+        &cutfold::components::bridge::Bridge {
+            length_mm: 40.0,
+            ..Default::default()
+        },
+    );
+    d.join("osc1.bottom", "bridge.hinge", 0.0, 40.0);
+    d.join("bridge.end", "osc2.frame.bottom", 0.0, 40.0);
+    let script = cutfold::build(&d).unwrap();
+    let file = common::template(&tpl("twin-oscillator"), &[]);
+    assert_eq!(script.sheet.faces.len(), file.sheet.faces.len());
+    for (a, b) in script.sheet.faces.iter().zip(&file.sheet.faces) {
+        assert_eq!((&a.part, &a.name), (&b.part, &b.name));
+        assert_eq!(a.outline.vertices, b.outline.vertices);
+    }
+    let t = |b: &cutfold::Built| -> Vec<Option<f64>> {
+        b.oscillators.iter().map(|o| o.prediction.t_osc_s).collect()
+    };
+    assert_eq!(t(&script), t(&file));
+}

@@ -42,6 +42,10 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         include_str!("../../templates/led-flasher.toml"),
     ),
     ("stirrer", include_str!("../../templates/stirrer.toml")),
+    (
+        "twin-oscillator",
+        include_str!("../../templates/twin-oscillator.toml"),
+    ),
 ];
 
 /// Keys of a design table that are sections, not parts or joins.
@@ -67,6 +71,8 @@ pub struct Unit {
     pub prefix: String,
     /// Its effective design-level sections.
     pub sections: toml::Table,
+    /// The ports it exposes, as flat `part.port` names.
+    pub ports: BTreeMap<String, String>,
 }
 
 /// A template table with every include expanded.
@@ -105,13 +111,7 @@ fn find(name: &str, from: &Source) -> Option<Source> {
             }
         }
     }
-    BUILT_IN
-        .iter()
-        .find(|(n, _)| *n == name)
-        .map(|(n, text)| Source {
-            name: format!("<built-in templates/{n}.toml>"),
-            text: (*text).to_string(),
-        })
+    Source::built_in(name)
 }
 
 /// Expands every include of `table` (read from `source`). `stack` holds
@@ -286,14 +286,21 @@ pub fn expand(
         if first_sections.is_none() {
             first_sections = Some(sections.clone());
         }
+        let unit_at = out.units.len();
         out.units.push(Unit {
             prefix: prefix.clone(),
             sections,
+            ports: BTreeMap::new(),
         });
         for u in inner.units {
             out.units.push(Unit {
                 prefix: format!("{prefix}.{}", u.prefix),
                 sections: u.sections,
+                ports: u
+                    .ports
+                    .into_iter()
+                    .map(|(k, v)| (k, format!("{prefix}.{v}")))
+                    .collect(),
             });
         }
         out.sources.push((prefix.clone(), sub.clone()));
@@ -317,6 +324,7 @@ pub fn expand(
                 .collect(),
             _ => BTreeMap::new(),
         };
+        out.units[unit_at].ports.clone_from(&ports);
         exposed.insert(prefix, ports);
     }
     // Our own joins may name an include's exposed ports.
@@ -404,4 +412,69 @@ fn prefix_join(mut j: toml::Value, prefix: &str) -> toml::Value {
         }
     }
     j
+}
+
+impl super::Design {
+    /// Brings `other` in as a part named `prefix`, as `[parts.PREFIX]
+    /// template = …` does in a template: its parts and joins under
+    /// `PREFIX.`, its sections kept for those parts, its exposed ports
+    /// reachable as `PREFIX.port` in [`super::Design::join`].
+    ///
+    /// ```
+    /// use cutfold::input::{load, Design, Source};
+    /// let osc = load(&Source::built_in("oscillator").unwrap(), &[]).unwrap();
+    /// let mut d = osc.clone();
+    /// d.include("osc2", &osc);
+    /// assert!(d.parts.contains_key("osc2.frame"));
+    /// assert_eq!(d.port("osc2.bottom"), "osc2.frame.bottom");
+    /// ```
+    pub fn include(&mut self, prefix: &str, other: &super::Design) {
+        for (n, t) in &other.parts {
+            self.parts.insert(format!("{prefix}.{n}"), t.clone());
+        }
+        for j in &other.joins {
+            let mut j = j.clone();
+            j.parent = format!("{prefix}.{}", j.parent);
+            j.child = format!("{prefix}.{}", j.child);
+            self.joins.push(j);
+        }
+        let mut sections = other.clone();
+        sections.parts.clear();
+        sections.joins.clear();
+        sections.units.clear();
+        self.units.push(super::Unit {
+            prefix: prefix.to_string(),
+            design: Box::new(sections),
+            ports: other
+                .ports
+                .iter()
+                .map(|(k, v)| (k.clone(), format!("{prefix}.{v}")))
+                .collect(),
+        });
+        for u in &other.units {
+            self.units.push(super::Unit {
+                prefix: format!("{prefix}.{}", u.prefix),
+                design: u.design.clone(),
+                ports: u
+                    .ports
+                    .iter()
+                    .map(|(k, v)| (k.clone(), format!("{prefix}.{v}")))
+                    .collect(),
+            });
+        }
+    }
+
+    /// `PREFIX.port` through an include's exposed ports to its flat
+    /// `part.port`; any other name as it is.
+    #[must_use]
+    pub fn port(&self, end: &str) -> String {
+        if let Some((prefix, port)) = end.rsplit_once('.') {
+            if let Some(u) = self.units.iter().find(|u| u.prefix == prefix) {
+                if let Some(flat) = u.ports.get(port) {
+                    return flat.clone();
+                }
+            }
+        }
+        end.to_string()
+    }
 }

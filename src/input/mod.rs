@@ -115,6 +115,7 @@ pub fn load_with(
         design.units.push(Unit {
             prefix: u.prefix,
             design: Box::new(unit),
+            ports: u.ports,
         });
     }
     Ok(design)

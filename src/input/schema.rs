@@ -56,6 +56,8 @@ pub struct Unit {
     pub prefix: String,
     /// Its design-level sections (no parts or joins).
     pub design: Box<Design>,
+    /// The ports it exposes, by name, as flat `part.port` names.
+    pub ports: BTreeMap<String, String>,
 }
 
 impl Design {
@@ -89,11 +91,14 @@ impl Design {
         super::load(&super::Source::reference(), &[]).expect("the built-in template is valid")
     }
 
-    /// Appends a join: `child` (`part.port`) on `parent` with a fold.
+    /// Appends a join: `child` (`part.port`) on `parent` with a fold. An
+    /// included design's exposed port may stand for either end
+    /// (`osc.bottom`).
     pub fn join(&mut self, parent: &str, child: &str, fold_deg: f64, offset_mm: f64) {
+        let (parent, child) = (self.port(parent), self.port(child));
         self.joins.push(JoinSpec {
-            parent: parent.into(),
-            child: child.into(),
+            parent,
+            child,
             fold_deg,
             offset_mm,
         });

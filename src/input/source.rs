@@ -77,6 +77,19 @@ impl Source {
         }
     }
 
+    /// A template shipped with cutfold, by name (`oscillator`, `swimmer`,
+    /// ...; see [`super::include::BUILT_IN`]).
+    #[must_use]
+    pub fn built_in(name: &str) -> Option<Source> {
+        super::include::BUILT_IN
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, text)| Source {
+                name: format!("<built-in templates/{n}.toml>"),
+                text: (*text).to_string(),
+            })
+    }
+
     /// The built-in reference oscillator.
     #[must_use]
     pub fn reference() -> Source {
