@@ -6,7 +6,7 @@
 //! let design = cutfold::template::load(&src, &[]).unwrap();
 //! let built = cutfold::build::build(&design).unwrap();
 //! let t = built.prediction.t_osc_s.unwrap();
-//! assert!((t - 4.255).abs() < 0.01);
+//! assert!((t - 4.240).abs() < 0.001); // leftover heat; Eq. 2 gives 4.255 s
 //! ```
 
 use crate::components::{
@@ -347,7 +347,7 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction, switches: u32) {
         design.material.film,
         design.material.thickness_mm
     )];
-    match p.t_osc_s {
+    match p.delay_s.or(p.t_osc_s) {
         Some(t) if switches == 1 => lines.push(format!(
             "predicted delay {:.3} s at {:.3} A ({} model, {}); opens above {} A",
             t,

@@ -277,7 +277,7 @@ fn build_fail(source: &Source, sets: &[String], e: BuildError) -> Fail {
 fn summary(built: &Built) -> String {
     let p = &built.prediction;
     let name = &built.design.design.name;
-    match p.t_osc_s {
+    match p.delay_s.or(p.t_osc_s) {
         Some(t) if built.inputs.switches == 1 => format!(
             "{name}: opens {t:.3} s after power-on at {:.3} A ({} model, {}); needs more than I_min = {} A",
             p.current_a,
@@ -570,7 +570,7 @@ fn run_period(args: &PeriodArgs) -> Result<ExitCode, Fail> {
         println!("{}", summary(&built));
         print!("{}", constants_text(&built));
     }
-    Ok(if p.oscillates {
+    Ok(if p.works() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)
@@ -591,22 +591,27 @@ fn constants_text(built: &Built) -> String {
         opt(p.t_osc_leftover_s)
     ));
     s.push_str(&format!(
-        "  T_cool (to {:.0} % of threshold): {:.3} s{}\n",
+        "  T_cool (to the reset force, {:.1} % of N): {:.3} s\n",
         i.cooling_fraction * 100.0,
-        p.t_cool_s,
-        if p.cooling_ok {
-            ""
-        } else {
-            " (longer than a half-period)"
-        }
+        p.t_cool_s
     ));
     if let Some(st) = &p.stall {
         s.push_str(&format!(
-            "  stall margin: {:.4} N/mm (beam falling stiffness {:.4} - actuators {:.4}); stalls above {}\n",
-            st.margin_n_per_mm,
-            st.falling_stiffness_n_per_mm,
-            st.centring_stiffness_n_per_mm,
-            st.i_stall_a.map_or("20 A or more".to_string(), |v| format!("{v:.4} A"))
+            "  reset margin: {:.4} N (reset force {:.4} N - leftover {:.4} N); stalls above {}\n",
+            st.margin_n,
+            st.reset_force_n,
+            st.leftover_force_n,
+            st.i_stall_a
+                .map_or("20 A or more".to_string(), |v| format!("{v:.4} A"))
+        ));
+    }
+    for (k, w) in p.power_w.iter().enumerate() {
+        s.push_str(&format!(
+            "  power, actuator {}: {:.3} W at ambient, {:.3} W at the threshold (R = {:.3} Ω)\n",
+            k + 1,
+            w.at_ambient_w,
+            w.at_threshold_w,
+            w.r_at_threshold_ohm
         ));
     }
     for w in &p.warnings {
@@ -745,18 +750,7 @@ fn run_fit(args: &FitArgs) -> Result<ExitCode, Fail> {
         &format!("{stem}.constants.toml"),
         cutfold::model::fit::fragment(&f).as_bytes(),
     )?;
-    let mut fitted = inp.clone();
-    let scale = fitted.actuators[0].length_mm / fitted.reference_length_mm;
-    for a in &mut fitted.actuators {
-        a.c_th_ws_per_c = f.c_th * scale;
-        a.lambda_w_per_c = f.lambda * scale;
-        a.tau_cool_s = f.tau_s;
-    }
-    let curve = |i: f64| {
-        let mut x = fitted.clone();
-        x.current_a = i;
-        cutfold::model::predict_with(&x, false).t_osc_eq2_s
-    };
+    let curve = |i: f64| cutfold::model::fit::curve(inp, &f, i);
     write(
         &args.output,
         &format!("{stem}.fit.svg"),
@@ -772,8 +766,11 @@ fn run_fit(args: &FitArgs) -> Result<ExitCode, Fail> {
             })
         };
         println!(
-            "fit of {} points (Eq. 2, other constants from the template):",
-            f.points
+            "fit of {} points ({} model{}, other constants from the template):",
+            f.points,
+            f.model,
+            f.cooling_ratio
+                .map_or(String::new(), |r| format!(", cooling ratio {r:.3}"))
         );
         println!("  C_th   = {:.4e} W·s/°C{}", f.c_th, pm(f.c_th_uncertainty));
         println!(
@@ -787,6 +784,23 @@ fn run_fit(args: &FitArgs) -> Result<ExitCode, Fail> {
             f.r2.map_or("n/a".to_string(), |r| format!("{r:.6}")),
             f.rms_residual_s
         );
+        if let Some(c) = &f.comparison {
+            println!(
+                "  with the cooling ratio fitted too: r = {:.3}{}, C_th = {:.4e}, lambda = {:.4e}",
+                c.cooling_ratio,
+                pm(c.cooling_ratio_uncertainty),
+                c.c_th,
+                c.lambda
+            );
+            println!(
+                "  AIC: Eq. 2 {:.3}, leftover heat with r {:.3}; F = {}, p = {}; the data prefer {}",
+                c.aic_eq2,
+                c.aic_leftover,
+                c.f_statistic.map_or("n/a".to_string(), |v| format!("{v:.3}")),
+                c.p_value.map_or("n/a".to_string(), |v| format!("{v:.4}")),
+                c.preferred
+            );
+        }
     }
     Ok(ExitCode::SUCCESS)
 }
@@ -962,16 +976,21 @@ fn run_simulate(args: &SimulateArgs) -> Result<ExitCode, Fail> {
         (Some(s), Some(c)) => Some((s - c) / c),
         _ => None,
     };
+    let reason = sim.reason.map(cutfold::model::Reason::code);
     if args.json {
         let v = serde_json::json!({
             "design": built.design.design.name,
             "current_a": built.inputs.current_a,
+            "oscillates": sim.oscillates,
+            "limit": reason,
             "steady_period_s": sim.steady_period_s,
             "closed_form_period_s": closed,
             "relative_difference": rel,
             "eq2_period_s": built.prediction.t_osc_eq2_s,
+            "first_snap_s": sim.first_snap_s,
             "first_period_s": sim.first_period_s,
             "transient_s": sim.transient_s,
+            "stalled_at_s": sim.stalled_at_s,
             "snaps": sim.snaps.len(),
             "periods_s": sim.periods_s,
             "dt_s": sim.dt_s,
@@ -983,6 +1002,9 @@ fn run_simulate(args: &SimulateArgs) -> Result<ExitCode, Fail> {
     } else {
         let s = |v: Option<f64>| v.map_or("none".to_string(), |t| format!("{t:.4} s"));
         println!("{} snaps in {} s", sim.snaps.len(), args.duration);
+        if let Some(r) = reason {
+            println!("  does not oscillate: {r}");
+        }
         println!("  steady period (simulated): {}", s(sim.steady_period_s));
         println!("  closed form, leftover heat: {}", s(closed));
         println!(
@@ -990,12 +1012,17 @@ fn run_simulate(args: &SimulateArgs) -> Result<ExitCode, Fail> {
             s(built.prediction.t_osc_eq2_s)
         );
         println!(
-            "  first period {}; settled after {}",
+            "  first snap {}; first period {}; settled after {}",
+            s(sim.first_snap_s),
             s(sim.first_period_s),
             s(sim.transient_s)
         );
+        if let Some(t) = sim.stalled_at_s {
+            println!("  both contacts closed at {t:.4} s: stall");
+        }
     }
-    Ok(if sim.steady_period_s.is_some() {
+    let single_opened = built.inputs.switches == 1 && !sim.snaps.is_empty();
+    Ok(if sim.oscillates || single_opened {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(1)

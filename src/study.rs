@@ -383,8 +383,8 @@ pub struct Row {
     pub t_osc_eq2_s: Option<f64>,
     /// Leftover-heat period, s.
     pub t_osc_leftover_s: Option<f64>,
-    /// Stall margin, N/mm.
-    pub stall_margin_n_per_mm: Option<f64>,
+    /// Reset margin (reset force minus leftover force), N.
+    pub stall_margin_n: Option<f64>,
 }
 
 /// Runs a 1-D or 2-D sweep; `progress` is called with the number of points
@@ -442,9 +442,9 @@ fn row(values: Vec<f64>, p: &Prediction) -> Row {
         t_osc_s: p.t_osc_s,
         oscillates: p.oscillates,
         i_min_a: p.i_min_a,
-        limit: p.limit,
+        limit: p.limit.map(crate::model::Reason::code),
         t_osc_eq2_s: p.t_osc_eq2_s,
         t_osc_leftover_s: p.t_osc_leftover_s,
-        stall_margin_n_per_mm: p.stall.as_ref().map(|s| s.margin_n_per_mm),
+        stall_margin_n: p.stall.as_ref().map(|s| s.margin_n),
     }
 }

@@ -138,17 +138,29 @@ impl Default for Material {
     }
 }
 
-/// Constant-current supply.
+/// Power supply: a current source (default) or, with `voltage_v`, a
+/// voltage source with an internal resistance (a battery).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Supply {
-    /// Supply current, A.
+    /// Supply current of the current source, A.
     pub current_a: f64,
+    /// Voltage of a voltage source, V (absent: current source).
+    pub voltage_v: Option<f64>,
+    /// Internal resistance of the voltage source, Ω.
+    pub internal_ohm: f64,
+    /// Resistance of one closed contact, Ω.
+    pub contact_ohm: f64,
 }
 
 impl Default for Supply {
     fn default() -> Self {
-        Supply { current_a: 0.60 }
+        Supply {
+            current_a: 0.60,
+            voltage_v: None,
+            internal_ohm: 0.0,
+            contact_ohm: 0.0,
+        }
     }
 }
 
@@ -163,8 +175,11 @@ pub struct Environment {
     pub c_th_ws_per_c: Option<f64>,
     /// Heat loss coefficient λ at the reference actuator length, W/°C.
     pub lambda_w_per_c: Option<f64>,
-    /// Cooling time constant of a released actuator, s (default: C_th/λ).
+    /// Cooling time constant of a released actuator, s (default:
+    /// C_th/λ divided by `cooling_ratio`).
     pub cooling_time_constant_s: Option<f64>,
+    /// Cooling ratio r = τ/τ_c of a released actuator (dimensionless).
+    pub cooling_ratio: f64,
 }
 
 impl Default for Environment {
@@ -174,6 +189,7 @@ impl Default for Environment {
             c_th_ws_per_c: None,
             lambda_w_per_c: None,
             cooling_time_constant_s: None,
+            cooling_ratio: crate::model::paper::COOLING_RATIO,
         }
     }
 }
@@ -197,6 +213,9 @@ pub struct Actuator {
     pub stiffness_n_per_mm: f64,
     /// Thermal force coefficient c_T, N/°C.
     pub thermal_force_n_per_c: f64,
+    /// Temperature coefficient α of the resistance, 1/°C
+    /// (R = R0 (1 + α ΔT); 0: constant R, the paper's model).
+    pub alpha_per_c: f64,
 }
 
 impl Default for Actuator {
@@ -208,6 +227,7 @@ impl Default for Actuator {
             resistance_ohm: 3.8,
             stiffness_n_per_mm: -0.28,
             thermal_force_n_per_c: 1.6e-2,
+            alpha_per_c: 0.0,
         }
     }
 }
@@ -233,11 +253,12 @@ pub struct BeamMeasured {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModelOptions {
-    /// `eq2` (the paper's: each pull starts at ambient) or `leftover`
-    /// (steady state: each pull starts warm).
+    /// `leftover` (default; steady state: each pull starts warm) or `eq2`
+    /// (the paper's: each pull starts at ambient).
     pub heat: String,
-    /// Fraction of the threshold force below which a released actuator
-    /// counts as cooled (defines T_cool).
+    /// Reset fraction f: a released actuator's contact closes again (the
+    /// beam stalls) when its leftover force is f·N or more as the other
+    /// snaps; defines T_cool.
     pub cooling_fraction: f64,
     /// Duration of one snap, s, added twice per period.
     pub snap_duration_s: f64,
@@ -246,8 +267,8 @@ pub struct ModelOptions {
 impl Default for ModelOptions {
     fn default() -> Self {
         ModelOptions {
-            heat: "eq2".into(),
-            cooling_fraction: 0.25,
+            heat: "leftover".into(),
+            cooling_fraction: crate::model::paper::RESET_FRACTION,
             snap_duration_s: 0.0,
         }
     }
@@ -638,6 +659,25 @@ pub fn check(d: &Design) -> Result<(), (String, String)> {
         "MPa",
     )?;
     check_range("supply.current_a", d.supply.current_a, 0.0, 20.0, "A")?;
+    if let Some(v) = d.supply.voltage_v {
+        check_range("supply.voltage_v", v, 1e-3, 1000.0, "V")?;
+    }
+    check_range("supply.internal_ohm", d.supply.internal_ohm, 0.0, 1e4, "Ω")?;
+    check_range("supply.contact_ohm", d.supply.contact_ohm, 0.0, 1e4, "Ω")?;
+    check_range(
+        "actuator.alpha_per_c",
+        d.actuator.alpha_per_c,
+        -5e-3,
+        5e-2,
+        "1/°C",
+    )?;
+    check_range(
+        "environment.cooling_ratio",
+        d.environment.cooling_ratio,
+        0.01,
+        1e3,
+        "",
+    )?;
     check_range(
         "actuator.length_mm",
         d.actuator.length_mm,

@@ -20,7 +20,7 @@ fn every_template_builds_clean_and_reads_back() {
             "{t}: {:?}",
             b.prediction.warnings
         );
-        assert!(b.prediction.oscillates, "{t}: {:?}", b.prediction.reasons);
+        assert!(b.prediction.works(), "{t}: {:?}", b.prediction.reasons);
         assert!(
             b.folded.unreached.is_empty(),
             "{t}: faces not reached by folds"
@@ -91,7 +91,8 @@ fn bad_led_pattern_names_the_row() {
 #[test]
 fn single_switch_reports_its_delay() {
     let b = common::template(&tpl("switch"), &[]);
-    let t = b.prediction.t_osc_s.unwrap();
+    assert!(!b.prediction.oscillates && b.prediction.t_osc_s.is_none());
+    let t = b.prediction.delay_s.unwrap();
     let half = b.inputs.actuators[0]
         .pull_from_ambient_s(b.inputs.halves[0].n_n, 0.6)
         .unwrap();
@@ -153,7 +154,7 @@ fn build_writes_the_folded_shape_and_a_build_sheet() {
         "Fold order",
         "Wiring",
         "CSCP actuator",
-        "4.255 s",
+        "4.240 s",
     ] {
         assert!(md.contains(s), "build sheet lacks {s}");
     }

@@ -54,7 +54,9 @@ fn builds_the_reference_into_out() {
             .unwrap();
     assert_eq!(json["design"], "oscillator");
     assert!(json["sheet"]["width_mm"].as_f64().unwrap() > 100.0);
-    assert!((json["period"]["t_osc_s"].as_f64().unwrap() - 4.255).abs() < 0.01);
+    // The default (leftover-heat) model; Eq. 2 gives 4.255 s.
+    assert!((json["period"]["t_osc_s"].as_f64().unwrap() - 4.240).abs() < 0.001);
+    assert!((json["period"]["t_osc_eq2_s"].as_f64().unwrap() - 4.255).abs() < 0.001);
     assert!((json["period"]["i_min_a"].as_f64().unwrap() - 0.5389).abs() < 0.001);
     assert_eq!(json["period"]["oscillates"], true);
     assert!((json["period"]["current_a"].as_f64().unwrap() - 0.6).abs() < 1e-12);
@@ -76,15 +78,29 @@ fn build_with_set_and_period_json() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let o = cutfold(
-        &["period", &t, "--set", "actuator.length_mm=100", "--json"],
+        &[
+            "period",
+            &t,
+            "--set",
+            "actuator.length_mm=100",
+            "--set",
+            "model.heat=eq2",
+            "--json",
+        ],
         dir.path(),
     );
-    assert!(o.status.success(), "{}", stderr(&o));
+    // A 100 mm actuator lowers N: 0.60 A is past its stall current.
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert!((v["period"]["t_osc_s"].as_f64().unwrap() - 3.066).abs() < 0.005);
+    assert_eq!(v["period"]["limit"], "stall");
+    assert!((v["period"]["t_osc_eq2_s"].as_f64().unwrap() - 3.066).abs() < 0.005);
     let o = cutfold(&["period", &t], dir.path());
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("T_osc = 4.255 s"), "{text}");
+    assert!(text.contains("T_osc = 4.240 s"), "{text}");
+    assert!(
+        text.contains("Eq. 2 (pulls from ambient): 4.255 s"),
+        "{text}"
+    );
     assert!(text.contains("constants used"), "{text}");
     assert!(text.contains("C_th = 0.02990"), "{text}");
 }

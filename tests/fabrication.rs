@@ -334,7 +334,11 @@ fn fold_files_are_well_formed() {
         assert_eq!(g["frame_unit"], "mm");
         assert_eq!(g["file_classes"][0], "singleModel");
         assert_eq!(g["frame_classes"][0], "creasePattern");
-        assert!(g["cutfold:period_s"].is_number());
+        // An oscillator has a period; a single switch a delay.
+        assert!(
+            g["cutfold:period_s"].is_number() != g["cutfold:delay_s"].is_number(),
+            "{t}"
+        );
         let v = g["vertices_coords"].as_array().unwrap().len();
         let e = g["edges_vertices"].as_array().unwrap();
         let f = g["faces_vertices"].as_array().unwrap();

@@ -3,15 +3,20 @@
 mod common;
 use common::reference;
 
+/// Eq. 2's period (the paper's model; reported whatever the verdict).
 fn t(sets: &[&str]) -> f64 {
-    reference(sets).prediction.t_osc_s.expect("oscillates")
+    reference(sets).prediction.t_osc_eq2_s.expect("pulls")
 }
 
 #[test]
 fn reference_period_and_threshold() {
-    let b = reference(&[]);
+    let b = reference(&["model.heat=eq2"]);
     let p = &b.prediction;
-    assert!((p.t_osc_s.unwrap() - 4.255).abs() < 0.01, "{:?}", p.t_osc_s);
+    assert!(
+        (p.t_osc_s.unwrap() - 4.255).abs() < 0.001,
+        "{:?}",
+        p.t_osc_s
+    );
     assert!(
         (p.i_min_a.unwrap() - 0.5389).abs() < 0.001,
         "{:?}",
@@ -21,6 +26,24 @@ fn reference_period_and_threshold() {
     assert!(p.reasons.is_empty());
     let n = b.inputs.halves[0].n_n;
     assert!((n - 0.7644).abs() < 1e-9, "N = {n}");
+}
+
+#[test]
+fn the_default_model_is_close_to_eq2_and_nearer_the_measurements() {
+    // Leftover heat with cooling three times faster than heating.
+    let p = reference(&[]).prediction;
+    assert_eq!(p.model, "leftover");
+    assert!(
+        (p.t_osc_s.unwrap() - 4.240).abs() < 0.001,
+        "{:?}",
+        p.t_osc_s
+    );
+    assert!((p.t_osc_eq2_s.unwrap() - 4.255).abs() < 0.001);
+    let t63 = reference(&["supply.current_a=0.63"])
+        .prediction
+        .t_osc_s
+        .unwrap();
+    assert!((t63 - 3.368).abs() < 0.001, "{t63}");
 }
 
 #[test]
@@ -79,7 +102,8 @@ fn tilted_walls_shorten_the_span_and_change_the_period() {
     let tilted = reference(&["supply.current_a=0.65", "parts.frame.wall_fold_deg=90.2"]);
     assert!(tilted.folded_report.clamp_span_mm < straight.folded_report.clamp_span_mm - 0.02);
     // More precompression: a higher arch, a larger snap force: a slower pull.
-    assert!(tilted.prediction.t_osc_s.unwrap() > straight.prediction.t_osc_s.unwrap());
+    let eq2 = |b: &cutfold::build::Built| b.prediction.t_osc_eq2_s.unwrap();
+    assert!(eq2(&tilted) > eq2(&straight));
 }
 
 #[test]

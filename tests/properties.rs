@@ -78,7 +78,8 @@ proptest! {
     }
 
     #[test]
-    fn period_falls_as_current_rises(i in 0.545f64..0.69) {
+    fn period_falls_as_current_rises(i in 0.545f64..0.629) {
+        // Inside the window [0.5389, 0.635] A of the default model.
         let t = |i: f64| {
             let d = load(&Source::reference(), &[format!("supply.current_a={i}")]).unwrap();
             build(&d).unwrap().prediction.t_osc_s.unwrap()

@@ -159,7 +159,7 @@ fn svg_layers_follow_the_conventions() {
     assert!(text.contains("xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\""));
     assert!(!text.contains("stroke-dasharray"));
     assert!(text.contains("<metadata"));
-    assert!(text.contains("\"t_osc_s\":4.25"));
+    assert!(text.contains("\"t_osc_s\":4.2395"));
     let order: Vec<usize> = [
         "ENGRAVE",
         "FOLD_MOUNTAIN",

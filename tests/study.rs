@@ -95,8 +95,10 @@ fn fit_from_the_command_line() {
     let o = cutfold(&["fit", "m.csv", "--json", "-o", "o"], dir.path());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let v = json(&o);
-    assert!((v["c_th"].as_f64().unwrap() - 2.77e-2).abs() < 5e-5);
-    assert!((v["lambda"].as_f64().unwrap() - 2.30e-2).abs() < 5e-5);
+    // The default leftover-heat model (r = 3); Eq. 2 gives 2.77e-2, 2.30e-2.
+    assert_eq!(v["model"], "leftover");
+    assert!((v["c_th"].as_f64().unwrap() - 2.877e-2).abs() < 5e-5);
+    assert!((v["lambda"].as_f64().unwrap() - 2.254e-2).abs() < 5e-5);
     assert!(v["r2"].as_f64().is_some());
     // The fragment goes back in and reproduces the measurements.
     let o = cutfold(
@@ -105,6 +107,19 @@ fn fit_from_the_command_line() {
     );
     let t = json(&o)["period"]["t_osc_s"].as_f64().unwrap();
     assert!((t - 3.93).abs() < 1e-3, "{t}");
+    let o = cutfold(
+        &[
+            "period",
+            "--constants",
+            "o/m.constants.toml",
+            "--set",
+            "supply.current_a=0.63",
+            "--json",
+        ],
+        dir.path(),
+    );
+    let t = json(&o)["period"]["t_osc_s"].as_f64().unwrap();
+    assert!((t - 3.15).abs() < 0.01 * 3.15, "{t}");
     assert!(dir.path().join("o/m.fit.svg").exists());
 }
 

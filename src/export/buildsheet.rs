@@ -56,7 +56,7 @@ pub fn to_string(built: &Built) -> String {
         let _ = writeln!(o, "{}\n", d.design.description);
     }
     let _ = writeln!(o, "## Prediction\n");
-    match p.t_osc_s {
+    match p.delay_s.or(p.t_osc_s) {
         Some(t) => {
             let what = if built.inputs.switches == 1 {
                 "delay until the switch opens"

@@ -312,6 +312,7 @@ pub fn to_string(built: &Built) -> Result<String, Error> {
         "faces_vertices": faces,
         "cutfold:design": built.design.design.name,
         "cutfold:period_s": p.t_osc_s,
+        "cutfold:delay_s": p.delay_s,
         "cutfold:current_a": p.current_a,
         "cutfold:oscillates": p.oscillates,
     });

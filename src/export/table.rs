@@ -19,9 +19,7 @@ pub fn csv(vary: &[Vary], rows: &[Row]) -> String {
         s.push_str(&v.key);
         s.push(',');
     }
-    s.push_str(
-        "t_osc_s,oscillates,i_min_a,limit,t_osc_eq2_s,t_osc_leftover_s,stall_margin_n_per_mm\n",
-    );
+    s.push_str("t_osc_s,oscillates,i_min_a,limit,t_osc_eq2_s,t_osc_leftover_s,stall_margin_n\n");
     for r in rows {
         for v in &r.values {
             let _ = write!(s, "{v},");
@@ -34,7 +32,7 @@ pub fn csv(vary: &[Vary], rows: &[Row]) -> String {
         s.push(',');
         opt(&mut s, r.t_osc_leftover_s);
         s.push(',');
-        opt(&mut s, r.stall_margin_n_per_mm);
+        opt(&mut s, r.stall_margin_n);
         s.push('\n');
     }
     s
@@ -52,7 +50,7 @@ struct Columns<'a> {
     limit: Vec<Option<&'static str>>,
     t_osc_eq2_s: Vec<Option<f64>>,
     t_osc_leftover_s: Vec<Option<f64>>,
-    stall_margin_n_per_mm: Vec<Option<f64>>,
+    stall_margin_n: Vec<Option<f64>>,
 }
 
 /// Sweep rows as column-oriented JSON.
@@ -71,7 +69,7 @@ pub fn json(vary: &[Vary], rows: &[Row]) -> String {
         limit: rows.iter().map(|r| r.limit).collect(),
         t_osc_eq2_s: rows.iter().map(|r| r.t_osc_eq2_s).collect(),
         t_osc_leftover_s: rows.iter().map(|r| r.t_osc_leftover_s).collect(),
-        stall_margin_n_per_mm: rows.iter().map(|r| r.stall_margin_n_per_mm).collect(),
+        stall_margin_n: rows.iter().map(|r| r.stall_margin_n).collect(),
     };
     let mut s = serde_json::to_string(&c).unwrap_or_default();
     s.push('\n');

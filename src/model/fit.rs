@@ -1,19 +1,26 @@
-//! Least-squares fit of the actuator's thermal constants C_th and λ from
-//! measured (current, period) pairs, with Eq. 2 and the design's other
+//! Least-squares fit of the actuator's thermal constants C_th and λ (and,
+//! with three or more points, the cooling ratio r = τ/τ_c) from measured
+//! (current, period) pairs, with the design's heat model and other
 //! constants.
 //!
-//! Eq. 2 is `T = −2 τ ln(1 − a N / I²)` with `τ = C_th/λ` and
-//! `a = λ/(c_T R)`. For a fixed `a` the period is linear in `τ`, so the best
-//! `τ` has a closed form and only `a` is searched (variable projection).
+//! Both heat models give a half-period `τ · h(x, r)` with `τ = C_th/λ`,
+//! `x = a N / I²` and `a = λ/(c_T R)`: Eq. 2 is `h = −ln(1 − x)` (r = ∞),
+//! leftover heat solves `(1 − u^(1+r)) / (1 − u) = 1/x`, `h = −ln u`. For
+//! fixed `a` and `r` the period is linear in `τ`, so the best `τ` has a
+//! closed form and only `a` is searched (variable projection); r is
+//! searched outside that on a log scale. The fit assumes a current source
+//! and α = 0 (as the paper's data were taken).
 //! Written here rather than with a general solver because that search is
 //! one-dimensional on a known interval `(0, min I²/N)`: golden-section
 //! search needs no starting guess and cannot wander off the domain where
 //! the logarithm exists, which a Levenberg–Marquardt start from the paper's
 //! values could.
 
+use super::thermal::symmetric_leftover_half_s;
 use super::Inputs;
 use crate::error::{InputError, Location};
 use serde::Serialize;
+use statrs::distribution::{ContinuousCDF, FisherSnedecor};
 
 /// One measured point.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,6 +52,41 @@ pub struct Fit {
     pub points: usize,
     /// Heating time constant τ = C_th/λ, s.
     pub tau_s: f64,
+    /// Heat model of this fit: `eq2` or `leftover`.
+    pub model: String,
+    /// Cooling ratio r = τ/τ_c used (`None`: Eq. 2, instant cooling).
+    pub cooling_ratio: Option<f64>,
+    /// With three or more points: r fitted too, and which model the data
+    /// prefer.
+    pub comparison: Option<Comparison>,
+}
+
+/// Eq. 2 (2 constants) against leftover heat with a fitted cooling ratio
+/// (3 constants) on the same points.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    /// Residual sum of squares of the Eq. 2 fit, s².
+    pub rss_eq2: f64,
+    /// Residual sum of squares with r fitted, s².
+    pub rss_leftover: f64,
+    /// Akaike information criterion, n ln(RSS/n) + 2k, of the Eq. 2 fit.
+    pub aic_eq2: f64,
+    /// AIC of the fit with r.
+    pub aic_leftover: f64,
+    /// F statistic of the extra constant (`None` with three points).
+    pub f_statistic: Option<f64>,
+    /// Probability of an F this large if Eq. 2 were right.
+    pub p_value: Option<f64>,
+    /// Fitted cooling ratio r = τ/τ_c.
+    pub cooling_ratio: f64,
+    /// Standard uncertainty of r (`None` with three points).
+    pub cooling_ratio_uncertainty: Option<f64>,
+    /// C_th of the fit with r, W·s/°C (reference length).
+    pub c_th: f64,
+    /// λ of the fit with r, W/°C.
+    pub lambda: f64,
+    /// `eq2` or `leftover`: the lower AIC.
+    pub preferred: String,
 }
 
 /// Reads `current_a,period_s` columns (more allowed, any order) from CSV.
@@ -124,27 +166,44 @@ pub fn read_csv(name: &str, text: &str) -> Result<Vec<Point>, InputError> {
     Ok(points)
 }
 
-/// Model period with `tau` and `a` for the design's two halves.
-fn period(inp: &Inputs, tau: f64, a: f64, current_a: f64) -> Option<f64> {
+/// Half-period over τ: Eq. 2 (`r = None`) or leftover heat with ratio r.
+fn half_over_tau(x: f64, r: Option<f64>) -> Option<f64> {
+    if !(x > 0.0 && x < 1.0) {
+        return None;
+    }
+    match r {
+        None => Some(-(1.0 - x).ln()),
+        Some(r) => symmetric_leftover_half_s(x, 1.0, 1.0 / r),
+    }
+}
+
+/// Model period with `tau`, `a` and cooling ratio `r` for the design's
+/// halves.
+fn period(inp: &Inputs, tau: f64, a: f64, r: Option<f64>, current_a: f64) -> Option<f64> {
     let i2 = current_a * current_a;
     let mut t = 0.0;
     for h in inp.halves.iter().take(inp.switches as usize) {
-        let x = a * h.n_n / i2;
-        if !(x > 0.0 && x < 1.0) {
-            return None;
-        }
-        t += -tau * (1.0 - x).ln();
+        t += tau * half_over_tau(a * h.n_n / i2, r)?;
     }
     Some(t + 2.0 * inp.snap_duration_s)
 }
 
-/// Fits C_th and λ to `points`, keeping every other constant of `inp`.
-/// Both actuators are assumed alike (the design's first actuator sets R).
-pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
+/// The design's cooling ratio: `None` for Eq. 2.
+fn design_ratio(inp: &Inputs) -> Option<f64> {
+    let a = &inp.actuators[0];
+    (inp.heat_model != "eq2").then(|| a.tau_s() / a.tau_cool_s)
+}
+
+/// The fitted curve: the period at `current_a` with the fit's constants.
+pub fn curve(inp: &Inputs, f: &Fit, current_a: f64) -> Option<f64> {
     let a0 = &inp.actuators[0];
-    // λ and R scale with length: fitted values are reported at the
-    // reference length the template's constants are given at.
     let scale = a0.length_mm / inp.reference_length_mm;
+    let a = f.lambda * scale / (a0.c_t_n_per_c * a0.r_ohm);
+    period(inp, f.tau_s, a, f.cooling_ratio, current_a)
+}
+
+/// Best τ and a for a fixed r, with the residual sum of squares.
+fn fit_fixed(inp: &Inputs, points: &[Point], r: Option<f64>) -> (f64, f64, f64) {
     let n_max = inp
         .halves
         .iter()
@@ -162,7 +221,7 @@ pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
     let tau_of = |a: f64| {
         let (mut num, mut den) = (0.0, 0.0);
         for p in points {
-            let g = period(inp, 1.0, a, p.current_a)
+            let g = period(inp, 1.0, a, r, p.current_a)
                 .map(|t| t - snaps)
                 .unwrap_or(f64::NAN);
             num += (p.period_s - snaps) * g;
@@ -172,13 +231,18 @@ pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
     };
     let rss = |a: f64| {
         let tau = tau_of(a);
-        points
+        let v = points
             .iter()
             .map(|p| {
-                let t = period(inp, tau, a, p.current_a).unwrap_or(f64::INFINITY);
+                let t = period(inp, tau, a, r, p.current_a).unwrap_or(f64::INFINITY);
                 (t - p.period_s).powi(2)
             })
-            .sum::<f64>()
+            .sum::<f64>();
+        if v.is_nan() {
+            f64::INFINITY
+        } else {
+            v
+        }
     };
     // Golden-section search on a in (0, a_hi); the RSS is smooth there.
     let (mut lo, mut hi) = (a_hi * 1e-6, a_hi * (1.0 - 1e-12));
@@ -206,7 +270,51 @@ pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
         d = lo + g * (hi - lo);
     }
     let a = 0.5 * (lo + hi);
-    let tau = tau_of(a);
+    (tau_of(a), a, rss(a))
+}
+
+/// Fits r as well (golden section on ln r over [0.2, 1000]), s.
+fn fit_ratio(inp: &Inputs, points: &[Point]) -> (f64, f64, f64, f64) {
+    let f = |lr: f64| fit_fixed(inp, points, Some(lr.exp())).2;
+    let (mut lo, mut hi) = (0.2f64.ln(), 1000f64.ln());
+    let mut best = (f64::INFINITY, lo);
+    for k in 0..=24 {
+        let l = lo + (hi - lo) * k as f64 / 24.0;
+        let v = f(l);
+        if v < best.0 {
+            best = (v, l);
+        }
+    }
+    let step = (hi - lo) / 24.0;
+    lo = (best.1 - step).max(lo);
+    hi = (best.1 + step).min(hi);
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
+    for _ in 0..40 {
+        if f(c) < f(d) {
+            hi = d;
+        } else {
+            lo = c;
+        }
+        c = hi - g * (hi - lo);
+        d = lo + g * (hi - lo);
+    }
+    let r = (0.5 * (lo + hi)).exp();
+    let (tau, a, rss) = fit_fixed(inp, points, Some(r));
+    (tau, a, r, rss)
+}
+
+/// Fits C_th and λ to `points` with the design's heat model, keeping every
+/// other constant of `inp`; with three or more points also fits the
+/// cooling ratio and compares with Eq. 2. Both actuators are assumed alike
+/// (the design's first actuator sets R).
+pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
+    let a0 = &inp.actuators[0];
+    // λ and R scale with length: fitted values are reported at the
+    // reference length the template's constants are given at.
+    let scale = a0.length_mm / inp.reference_length_mm;
+    let ratio = design_ratio(inp);
+    let (tau, a, r) = fit_fixed(inp, points, ratio);
     if !(tau.is_finite() && tau > 0.0) {
         return Err(InputError::Data {
             at: Location {
@@ -224,11 +332,35 @@ pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
     let lambda = lambda_here / scale;
     let c_th = tau * lambda;
     let n = points.len();
-    let r = rss(a);
+    let lambda_of = |a: f64| a * a0.c_t_n_per_c * a0.r_ohm / scale;
+    let comparison = (n >= 3).then(|| {
+        let (_, _, rss0) = fit_fixed(inp, points, None);
+        let (tau1, a1, r1, rss1) = fit_ratio(inp, points);
+        let aic = |rss: f64, k: f64| n as f64 * (rss.max(1e-300) / n as f64).ln() + 2.0 * k;
+        let dof = n as f64 - 3.0;
+        let f_stat = (n > 3 && rss1 > 0.0).then(|| ((rss0 - rss1).max(0.0)) / (rss1 / dof));
+        let p_value =
+            f_stat.and_then(|f| FisherSnedecor::new(1.0, dof).ok().map(|d| 1.0 - d.cdf(f)));
+        let (aic0, aic1) = (aic(rss0, 2.0), aic(rss1, 3.0));
+        let lambda1 = lambda_of(a1);
+        Comparison {
+            rss_eq2: rss0,
+            rss_leftover: rss1,
+            aic_eq2: aic0,
+            aic_leftover: aic1,
+            f_statistic: f_stat,
+            p_value,
+            cooling_ratio: r1,
+            cooling_ratio_uncertainty: ratio_uncertainty(inp, points, tau1, a1, r1, rss1),
+            c_th: tau1 * lambda1,
+            lambda: lambda1,
+            preferred: if aic1 < aic0 { "leftover" } else { "eq2" }.to_string(),
+        }
+    });
     let mean = points.iter().map(|p| p.period_s).sum::<f64>() / n as f64;
     let tss: f64 = points.iter().map(|p| (p.period_s - mean).powi(2)).sum();
     let r2 = (tss > 0.0).then(|| 1.0 - r / tss);
-    let (uc, ul) = uncertainties(inp, points, c_th, lambda, scale, r);
+    let (uc, ul) = uncertainties(inp, points, c_th, lambda, scale, r, ratio);
     Ok(Fit {
         c_th,
         lambda,
@@ -238,7 +370,55 @@ pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
         rms_residual_s: (r / n as f64).sqrt(),
         points: n,
         tau_s: tau,
+        model: if ratio.is_some() { "leftover" } else { "eq2" }.to_string(),
+        cooling_ratio: ratio,
+        comparison,
     })
+}
+
+/// Standard uncertainty of r from the 3-constant Jacobian (in τ, a, r):
+/// cov = s² (JᵀJ)⁻¹, s² = RSS / (n − 3).
+fn ratio_uncertainty(
+    inp: &Inputs,
+    points: &[Point],
+    tau: f64,
+    a: f64,
+    r: f64,
+    rss: f64,
+) -> Option<f64> {
+    let n = points.len();
+    if n <= 3 {
+        return None;
+    }
+    let p = [tau, a, r];
+    let model = |q: [f64; 3], i: f64| period(inp, q[0], q[1], Some(q[2]), i).unwrap_or(f64::NAN);
+    let mut jtj = [[0.0f64; 3]; 3];
+    for pt in points {
+        let mut row = [0.0; 3];
+        for (k, v) in row.iter_mut().enumerate() {
+            let h = p[k] * 1e-6;
+            let (mut up, mut dn) = (p, p);
+            up[k] += h;
+            dn[k] -= h;
+            *v = (model(up, pt.current_a) - model(dn, pt.current_a)) / (2.0 * h);
+        }
+        for i in 0..3 {
+            for j in 0..3 {
+                jtj[i][j] += row[i] * row[j];
+            }
+        }
+    }
+    // (JᵀJ)⁻¹[2][2] by cofactors.
+    let m = jtj;
+    let det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+        - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+        + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+    if !(det.is_finite() && det.abs() > f64::MIN_POSITIVE) {
+        return None;
+    }
+    let inv22 = (m[0][0] * m[1][1] - m[0][1] * m[1][0]) / det;
+    let var = rss / (n - 3) as f64 * inv22;
+    (var.is_finite() && var >= 0.0).then(|| var.sqrt())
 }
 
 /// Standard uncertainties from the Jacobian at the optimum:
@@ -250,6 +430,7 @@ fn uncertainties(
     lambda: f64,
     scale: f64,
     rss: f64,
+    ratio: Option<f64>,
 ) -> (Option<f64>, Option<f64>) {
     let n = points.len();
     if n <= 2 {
@@ -259,7 +440,7 @@ fn uncertainties(
     let model = |c: f64, l: f64, i: f64| {
         let tau = c / l;
         let a = l * scale / (a0.c_t_n_per_c * a0.r_ohm);
-        period(inp, tau, a, i)
+        period(inp, tau, a, ratio, i)
     };
     let (hc, hl) = (c_th * 1e-6, lambda * 1e-6);
     let mut jtj = [[0.0f64; 2]; 2];
@@ -290,14 +471,20 @@ fn uncertainties(
 /// The fitted constants as a template fragment (pass it back with
 /// `--constants FILE`, or paste it into a template).
 pub fn fragment(f: &Fit) -> String {
-    format!(
-        "# Fitted by cutfold from {} points: R² = {}, RMS residual {:.4} s\n[environment]\npreset = \"custom\"\nc_th_ws_per_c = {:.6e}\nlambda_w_per_c = {:.6e}\n",
+    let mut s = format!(
+        "# Fitted by cutfold from {} points ({} model): R² = {}, RMS residual {:.4} s\n[environment]\npreset = \"custom\"\nc_th_ws_per_c = {:.6e}\nlambda_w_per_c = {:.6e}\n",
         f.points,
+        f.model,
         f.r2.map_or("n/a".to_string(), |r| format!("{r:.6}")),
         f.rms_residual_s,
         f.c_th,
         f.lambda
-    )
+    );
+    if let Some(r) = f.cooling_ratio {
+        s.push_str(&format!("cooling_ratio = {r:.6}\n"));
+    }
+    s.push_str(&format!("\n[model]\nheat = \"{}\"\n", f.model));
+    s
 }
 
 #[cfg(test)]
@@ -324,8 +511,23 @@ mod tests {
     }
 
     #[test]
+    fn the_default_model_fits_both_measured_points() {
+        let inp = inputs();
+        let f = fit(&inp, &pts(&[(0.60, 3.93), (0.63, 3.15)])).unwrap();
+        assert_eq!(f.model, "leftover");
+        for (i, t) in crate::model::paper::MEASURED {
+            let got = curve(&inp, &f, i).unwrap();
+            assert!((got - t).abs() < 0.01 * t, "{i} A: {got} vs {t}");
+        }
+        assert!(f.comparison.is_none());
+    }
+
+    #[test]
     fn the_two_measured_points_give_the_refit() {
-        let f = fit(&inputs(), &pts(&[(0.60, 3.93), (0.63, 3.15)])).unwrap();
+        let eq2 = build(&load(&Source::reference(), &["model.heat=eq2".into()]).unwrap())
+            .unwrap()
+            .inputs;
+        let f = fit(&eq2, &pts(&[(0.60, 3.93), (0.63, 3.15)])).unwrap();
         assert!((f.c_th - 2.77e-2).abs() < 0.005e-2, "{}", f.c_th);
         assert!((f.lambda - 2.30e-2).abs() < 0.005e-2, "{}", f.lambda);
         assert!(f.rms_residual_s < 1e-6);
@@ -340,7 +542,7 @@ mod tests {
             .map(|&i| {
                 let mut x = inp.clone();
                 x.current_a = i;
-                (i, crate::model::predict(&x).t_osc_eq2_s.unwrap())
+                (i, crate::model::predict(&x).t_osc_leftover_s.unwrap())
             })
             .collect();
         let f = fit(&inp, &pts(&data)).unwrap();
@@ -349,6 +551,45 @@ mod tests {
         assert!(f.r2.unwrap() > 0.999_999);
         let u = f.c_th_uncertainty.unwrap();
         assert!(u.is_finite() && u < 1e-6, "{u}");
+        // Fitting r too finds the design's r = 3, and the comparison
+        // prefers leftover heat over Eq. 2.
+        let c = f.comparison.unwrap();
+        assert!(
+            (c.cooling_ratio / 3.0 - 1.0).abs() < 1e-3,
+            "{}",
+            c.cooling_ratio
+        );
+        assert!(c.rss_leftover < c.rss_eq2);
+        assert_eq!(c.preferred, "leftover");
+        assert!(c.p_value.unwrap() < 0.01, "{:?}", c.p_value);
+        assert!(c.cooling_ratio_uncertainty.unwrap() < 0.01);
+    }
+
+    #[test]
+    fn eq2_data_prefer_eq2_or_a_fast_cooling() {
+        // Noisy Eq. 2 data: a fitted r comes out large (fast cooling).
+        let inp = inputs();
+        let noise = [0.01, -0.012, 0.008, -0.005, 0.011, -0.009];
+        let data: Vec<(f64, f64)> = [0.55, 0.57, 0.6, 0.62, 0.65, 0.7]
+            .iter()
+            .zip(noise)
+            .map(|(&i, e)| {
+                let mut x = inp.clone();
+                x.current_a = i;
+                (
+                    i,
+                    crate::model::predict(&x).t_osc_eq2_s.unwrap() * (1.0 + e),
+                )
+            })
+            .collect();
+        let c = fit(&inp, &pts(&data)).unwrap().comparison.unwrap();
+        assert!(c.cooling_ratio > 5.0, "{}", c.cooling_ratio);
+        assert!(
+            c.aic_leftover > c.aic_eq2 - 2.0,
+            "{} vs {}",
+            c.aic_leftover,
+            c.aic_eq2
+        );
     }
 
     #[test]

@@ -6,12 +6,13 @@
 
 pub mod beam;
 pub mod fit;
+pub mod limits;
 pub mod simulate;
-
 pub mod thermal;
 
 use crate::template::Design;
 use beam::{snap_from_geometry, BeamGeometry};
+pub use limits::{Reason, SupplyModel};
 use serde::Serialize;
 use std::collections::BTreeMap;
 pub use thermal::ActuatorConstants;
@@ -26,6 +27,21 @@ pub mod paper {
     pub const WATER_CURRENT_A: f64 = 1.58;
     /// Measured period under water at [`WATER_CURRENT_A`], s.
     pub const WATER_PERIOD_S: f64 = 1.21;
+    /// Default cooling ratio r = τ/τ_c: a released actuator cools three
+    /// times faster than it heats. The two measured periods (3.93 s at
+    /// 0.60 A, 3.15 s at 0.63 A, ratio 1.248) need r ≥ 3; r = 1 gives a
+    /// ratio of 1.42 (`docs/model.md`).
+    pub const COOLING_RATIO: f64 = 3.0;
+    /// Default reset fraction f: a released actuator's contact closes again
+    /// when its leftover thermal force is at least f·N as the other snaps.
+    /// Calibrated, not derived: with [`COOLING_RATIO`] and the C_th, λ
+    /// fitted to the two measured periods (2.877e−2 W·s/°C, 2.254e−2 W/°C)
+    /// it puts the stall at 0.635 A, between the highest current the paper
+    /// ran (0.63 A) and the next step; the paper's own constants then stall
+    /// above 0.643 A.
+    pub const RESET_FRACTION: f64 = 0.0278;
+    /// Measured periods of the prototype in forced air: (current A, s).
+    pub const MEASURED: [(f64, f64); 2] = [(0.60, 3.93), (0.63, 3.15)];
 }
 
 /// What the model needs from the built sheet.
@@ -71,8 +87,11 @@ pub struct Inputs {
     pub beam: BeamGeometry,
     /// `eq2` or `leftover`.
     pub heat_model: String,
-    /// Cooling fraction f defining T_cool.
+    /// Reset fraction f: a released actuator must cool below f·N before
+    /// the other snaps (defines T_cool and the stall).
     pub cooling_fraction: f64,
+    /// Supply kind, contact resistance.
+    pub supply: SupplyModel,
     /// Snap duration added twice per period, s.
     pub snap_duration_s: f64,
     /// Environment preset name.
@@ -92,6 +111,7 @@ pub fn water_lambda_w_per_c() -> f64 {
         let c = ActuatorConstants {
             length_mm: a.reference_length_mm,
             r_ohm: a.resistance_ohm,
+            alpha_per_c: 0.0,
             k_n_per_mm: a.stiffness_n_per_mm,
             c_t_n_per_c: a.thermal_force_n_per_c,
             c_th_ws_per_c: paper::C_TH_WS_PER_C,
@@ -114,10 +134,6 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         sources.insert(k.to_string(), v.to_string());
     };
     let env = &design.environment;
-    let (c_th_ref, lambda_ref) = match env.preset.as_str() {
-        "water" => (paper::C_TH_WS_PER_C, water_lambda_w_per_c()),
-        _ => (paper::C_TH_WS_PER_C, paper::LAMBDA_W_PER_C),
-    };
     let c_th_ref = match env.c_th_ws_per_c {
         Some(v) => {
             src("c_th", "template");
@@ -125,7 +141,7 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         }
         None => {
             src("c_th", &format!("default ({} preset)", env.preset));
-            c_th_ref
+            paper::C_TH_WS_PER_C
         }
     };
     let lambda_ref = match env.lambda_w_per_c {
@@ -135,7 +151,10 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         }
         None => {
             src("lambda", &format!("default ({} preset)", env.preset));
-            lambda_ref
+            match env.preset.as_str() {
+                "water" => water_lambda_w_per_c(),
+                _ => paper::LAMBDA_W_PER_C,
+            }
         }
     };
     let a = &design.actuator;
@@ -150,11 +169,14 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         ActuatorConstants {
             length_mm,
             r_ohm: a.resistance_ohm * s,
+            alpha_per_c: a.alpha_per_c,
             k_n_per_mm: a.stiffness_n_per_mm / s,
             c_t_n_per_c: a.thermal_force_n_per_c,
             c_th_ws_per_c: c_th,
             lambda_w_per_c: lambda,
-            tau_cool_s: env.cooling_time_constant_s.unwrap_or(c_th / lambda),
+            tau_cool_s: env
+                .cooling_time_constant_s
+                .unwrap_or(c_th / lambda / env.cooling_ratio),
         }
     };
     src(
@@ -162,7 +184,7 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         if env.cooling_time_constant_s.is_some() {
             "template"
         } else {
-            "default (C_th/λ)"
+            "C_th/λ divided by environment.cooling_ratio"
         },
     );
     let actuators = [
@@ -220,24 +242,41 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         beam: derived.beam,
         heat_model: design.model.heat.clone(),
         cooling_fraction: design.model.cooling_fraction,
+        supply: SupplyModel {
+            voltage_v: design.supply.voltage_v,
+            internal_ohm: design.supply.internal_ohm,
+            contact_ohm: design.supply.contact_ohm,
+        },
         snap_duration_s: design.model.snap_duration_s,
         environment: env.preset.clone(),
         sources,
     }
 }
 
-/// Stall check: the released actuator still holds part of its pull when
-/// the other one pulls, so the beam sees a centring spring.
+/// The reset (upper) limit: the released actuator must cool below the
+/// reset force before the other snaps.
 #[derive(Clone, Debug, Serialize)]
 pub struct Stall {
-    /// Beam's falling (negative) stiffness between the snap points, N/mm.
-    pub falling_stiffness_n_per_mm: f64,
-    /// Centring stiffness of the actuators at this current, N/mm.
-    pub centring_stiffness_n_per_mm: f64,
-    /// Falling minus centring stiffness, N/mm (negative: the beam stalls).
-    pub margin_n_per_mm: f64,
+    /// Largest leftover thermal force of a released actuator when the
+    /// other snaps, steady state, N.
+    pub leftover_force_n: f64,
+    /// Force below which a released contact stays open, f·N, N.
+    pub reset_force_n: f64,
+    /// Reset force minus leftover force, N (negative: the beam stalls).
+    pub margin_n: f64,
     /// Current above which the beam stalls, A (`None`: not below 20 A).
     pub i_stall_a: Option<f64>,
+}
+
+/// Joule power of one actuator while its contact is closed, W.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct ActuatorPower {
+    /// At ambient (start of a pull from cold), W.
+    pub at_ambient_w: f64,
+    /// At the threshold temperature (the snap), W.
+    pub at_threshold_w: f64,
+    /// Resistance at the threshold temperature, Ω.
+    pub r_at_threshold_ohm: f64,
 }
 
 /// The model's answer for one design.
@@ -247,9 +286,11 @@ pub struct Prediction {
     pub model: String,
     /// Supply current, A.
     pub current_a: f64,
-    /// Predicted oscillation period, s (`None` when it does not oscillate;
-    /// for a single switch: the delay until it opens).
+    /// Predicted oscillation period, s (`None` when it does not oscillate,
+    /// and for a single switch).
     pub t_osc_s: Option<f64>,
+    /// Single switch: delay from power-on until it opens, s.
+    pub delay_s: Option<f64>,
     /// Half-periods (switch 1 pulling, switch 2 pulling), s.
     pub half_periods_s: Option<[f64; 2]>,
     /// Fraction of the period switch 1 pulls.
@@ -257,267 +298,208 @@ pub struct Prediction {
     /// Threshold current, A (the larger of the two switches'); `None` when
     /// no current can work (the beam is not bistable).
     pub i_min_a: Option<f64>,
-    /// Whether the design oscillates (a single switch: whether it opens).
+    /// Whether the design oscillates (always `false` for a single switch:
+    /// it opens once, see `delay_s`).
     pub oscillates: bool,
     /// Why it does not, in words with numbers.
     pub reasons: Vec<String>,
     /// What limits the prediction, in words with numbers.
     pub warnings: Vec<String>,
-    /// Short code of what stops oscillation: `not-bistable`, `no-force`,
-    /// `below-threshold`, `no-steady-state`, `stall`; `None` if it runs.
-    pub limit: Option<&'static str>,
+    /// What stops it: one code per verdict; `None` if it runs.
+    pub limit: Option<Reason>,
     /// Eq. 2 period (each pull from ambient), s.
     pub t_osc_eq2_s: Option<f64>,
     /// Steady period with leftover heat, s.
     pub t_osc_leftover_s: Option<f64>,
-    /// Cooling time of a released actuator to the cooling fraction, s.
+    /// Time for a released actuator to cool from the threshold to the
+    /// reset force, s: each half-period must be at least this long.
     pub t_cool_s: f64,
-    /// Whether each half-period is at least T_cool.
-    pub cooling_ok: bool,
-    /// Stall margin.
+    /// Reset limit (two switches).
     pub stall: Option<Stall>,
     /// Current window `[I_min, I_stall]`, A (upper end `None`: no stall
     /// below 20 A); `None` when there is no threshold.
     pub window_a: Option<(f64, Option<f64>)>,
+    /// Joule power per actuator while it pulls, W.
+    pub power_w: Vec<ActuatorPower>,
 }
 
-/// Upper end of current searches, A.
-const MAX_CURRENT_A: f64 = 20.0;
+impl Prediction {
+    /// Whether the design does its job: it oscillates, or (one switch) it
+    /// opens after `delay_s`.
+    pub fn works(&self) -> bool {
+        self.oscillates || self.delay_s.is_some()
+    }
+}
 
 /// Evaluates the model with every message and the stall current.
 pub fn predict(inp: &Inputs) -> Prediction {
     predict_with(inp, true)
 }
 
-/// Evaluates the model; `full = false` skips the stall-current search and
+/// Evaluates the model; `full = false` skips the current-window search and
 /// the words (for sweeps over millions of points): `limit` still says what
 /// stops oscillation.
 pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     let i = inp.current_a;
-    let [a1, a2] = &inp.actuators;
-    let [h1, h2] = &inp.halves;
     let two = inp.switches == 2;
-    let i_min = if two {
-        a1.i_min_a(h1.n_n).max(a2.i_min_a(h2.n_n))
-    } else {
-        a1.i_min_a(h1.n_n)
-    };
+    let used = if two { 2 } else { 1 };
+    let v = limits::evaluate(inp);
+    let i_min = (0..used)
+        .map(|k| inp.actuators[k].i_min_a(inp.halves[k].n_n))
+        .fold(0.0, f64::max);
     let i_min =
-        (i_min.is_finite() && i_min > 0.0 && inp.beam.precompression_mm() > 0.0).then_some(i_min);
-    let mut reasons = Vec::new();
-    let mut warnings = Vec::new();
-    let mut limit: Option<&'static str> = None;
-    let g = &inp.beam;
-    let bistable = g.precompression_mm() > 0.0;
-    if !bistable {
-        limit = limit.or(Some("not-bistable"));
-        if full {
-            reasons.push(format!(
-            "the beam is not precompressed: flat length {:.3} mm is not longer than the clamp span {:.3} mm, so it is not bistable",
-            g.flat_length_mm, g.span_mm
-        ));
-        }
-    }
-    for (k, (a, h)) in [(a1, h1), (a2, h2)]
-        .iter()
-        .enumerate()
-        .take(inp.switches as usize)
-    {
-        if h.n_n <= 0.0 {
-            limit = limit.or(Some("no-force"));
-            if full {
-                reasons.push(format!(
-                "switch {}: the snap needs no actuator force (N = {:.4} N); check the beam values",
-                k + 1,
-                h.n_n
-            ));
-            }
-        } else if a.x(h.n_n, i) >= 1.0 {
-            limit = limit.or(Some("below-threshold"));
-            let steady = a.c_t_n_per_c * i * i * a.r_ohm / a.lambda_w_per_c;
-            if full {
-                reasons.push(format!(
-                "switch {}: supply current {:.3} A is below the threshold I_min = {:.4} A: the actuator's steady thermal force c_T·I²R/λ = {:.3} N never reaches the N = {:.3} N the snap needs",
-                k + 1,
-                i,
-                a.i_min_a(h.n_n),
-                steady,
-                h.n_n
-            ));
-            }
-        }
-    }
-    let can_pull = limit.is_none() && i > 0.0;
+        (limits::static_limit(inp).is_none() && i_min.is_finite() && i_min > 0.0).then_some(i_min);
     let snaps = 2.0 * inp.snap_duration_s;
-    let (eq2, eq2_halves) = if can_pull {
-        let p1 = a1.pull_from_ambient_s(h1.n_n, i);
-        let p2 = if two {
-            a2.pull_from_ambient_s(h2.n_n, i)
-        } else {
-            Some(0.0)
-        };
-        match (p1, p2) {
-            (Some(p1), Some(p2)) => (
-                Some(p1 + p2 + if two { snaps } else { snaps / 2.0 }),
-                Some([p1, p2]),
-            ),
-            _ => (None, None),
-        }
-    } else {
-        (None, None)
-    };
-    let steady = if can_pull && two {
-        thermal::steady_halves_s(a1, h1.n_n, a2, h2.n_n, i)
-    } else {
-        None
-    };
-    let leftover = steady.map(|(x, y)| x + y + snaps);
-    if can_pull && two && steady.is_none() {
-        let msg = if !full {
-            String::new()
-        } else {
-            format!(
-            "at {i:.3} A the released actuator does not cool below the threshold before the other one snaps (leftover-heat model has no steady state): heat accumulates until both stay taut"
-        )
-        };
-        if inp.heat_model == "leftover" {
-            limit = limit.or(Some("no-steady-state"));
-            reasons.push(msg);
-        } else {
-            warnings.push(msg);
-        }
-    }
-
-    let t_cool = a1.cool_time_s(inp.cooling_fraction).max(if two {
-        a2.cool_time_s(inp.cooling_fraction)
-    } else {
-        0.0
-    });
+    let eq2 = v
+        .ambient_halves_s
+        .map(|[a, b]| a + b + if two { snaps } else { snaps / 2.0 });
+    let leftover = v.steady_halves_s.map(|[a, b]| a + b + snaps);
     let halves_used = match inp.heat_model.as_str() {
-        "leftover" => steady.map(|(x, y)| [x, y]),
-        _ => eq2_halves,
+        "eq2" => v.ambient_halves_s,
+        _ => v.steady_halves_s,
     };
-    let cooling_ok = match halves_used {
-        Some([x, y]) if two => x.min(y) >= t_cool,
-        _ => true,
-    };
-    if !cooling_ok {
-        if let Some([x, y]) = halves_used {
-            if full {
-                warnings.push(format!(
-                "a half-period of {:.3} s is shorter than T_cool = {:.3} s (time for a released actuator's leftover force to fall to {:.0} % of the threshold): each pull starts warm; the leftover-heat model predicts {}",
-                x.min(y),
-                t_cool,
-                inp.cooling_fraction * 100.0,
-                leftover.map_or("no steady oscillation".to_string(), |t| format!("{t:.3} s"))
-            ));
-            }
-        }
-    }
-
-    let stall = if two && bistable {
-        Some(stall_check(inp, i, full, steady))
-    } else {
-        None
-    };
-    if let Some(s) = &stall {
-        if can_pull && s.margin_n_per_mm < 0.0 {
-            limit = limit.or(Some("stall"));
-            if full {
-                reasons.push(format!(
-                "at {:.3} A the two taut actuators act as a {:.3} N/mm centring spring, stiffer than the beam's falling stiffness {:.3} N/mm: the beam stops midway (stall{})",
-                i,
-                s.centring_stiffness_n_per_mm,
-                s.falling_stiffness_n_per_mm,
-                s.i_stall_a.map_or(String::new(), |v| format!(" above {v:.3} A"))
-            ));
-            }
-        }
-    }
-    let oscillates = limit.is_none() && halves_used.is_some();
-    if !full {
-        reasons.clear();
-        warnings.clear();
-    }
+    let runs = v.reason.is_none();
+    let oscillates = runs && two && halves_used.is_some();
     let t_osc = if oscillates {
         match inp.heat_model.as_str() {
-            "leftover" => leftover,
-            _ => eq2,
+            "eq2" => eq2,
+            _ => leftover,
         }
     } else {
         None
     };
+    let delay = if runs && !two { eq2 } else { None };
     let half_periods = if oscillates { halves_used } else { None };
+    let t_cool = (0..used)
+        .map(|k| inp.actuators[k].cool_time_s(inp.cooling_fraction))
+        .fold(0.0, f64::max);
+    let window = if full {
+        limits::current_window_a(inp)
+    } else {
+        None
+    };
+    let stall = match (v.leftover_force_n, v.reset_margin_n) {
+        (Some(l), Some(m)) => Some(Stall {
+            leftover_force_n: l,
+            reset_force_n: l + m,
+            margin_n: m,
+            i_stall_a: window.and_then(|w| w.1),
+        }),
+        _ => None,
+    };
+    let mut reasons = Vec::new();
+    let mut warnings = Vec::new();
+    if full {
+        reasons = reason_words(inp, &v, stall.as_ref());
+        if two && runs && inp.heat_model == "eq2" {
+            if let Some(t) = leftover {
+                warnings.push(format!(
+                    "Eq. 2 assumes each pull starts at ambient; with the released actuator cooling at τ_c = {:.3} s the steady period is {t:.3} s",
+                    inp.actuators[0].tau_cool_s
+                ));
+            }
+        }
+    }
+    let power_w = (0..used)
+        .map(|k| {
+            let a = &inp.actuators[k];
+            let law = limits::law_alone(inp, k);
+            let th = a.theta_for_c(inp.halves[k].n_n.max(0.0));
+            ActuatorPower {
+                at_ambient_w: a.power_w(&law, 0.0),
+                at_threshold_w: a.power_w(&law, th),
+                r_at_threshold_ohm: a.r_at_ohm(th),
+            }
+        })
+        .collect();
     Prediction {
         model: inp.heat_model.clone(),
         current_a: i,
         t_osc_s: t_osc,
+        delay_s: delay,
         half_periods_s: half_periods,
-        duty_cycle: half_periods.filter(|_| two).map(|[x, y]| x / (x + y)),
+        duty_cycle: half_periods.map(|[x, y]| x / (x + y)),
         i_min_a: i_min,
         oscillates,
         reasons,
         warnings,
-        limit,
-        t_osc_eq2_s: eq2,
+        limit: v.reason,
+        t_osc_eq2_s: if two { eq2 } else { None },
         t_osc_leftover_s: leftover,
         t_cool_s: t_cool,
-        cooling_ok,
-        window_a: i_min.map(|lo| (lo, stall.as_ref().and_then(|s| s.i_stall_a))),
         stall,
+        window_a: window,
+        power_w,
     }
 }
 
-/// Falling stiffness of the beam between its snap points, N/mm: the force
-/// swings from +F_snap to −F_snap_back over the distance between them.
-fn falling_stiffness(inp: &Inputs) -> f64 {
-    let [h1, h2] = &inp.halves;
-    (h1.f_snap_n + h2.f_snap_n) / (h1.w_snap_mm.abs() + h2.w_snap_mm.abs())
-}
-
-/// Centring stiffness at `current_a`: the pulling actuator's |k| plus the
-/// released one's |k| times the fraction of its pull it still holds when
-/// the next pull starts (leftover heat, steady state; 1 when no steady
-/// state exists).
-fn centring_stiffness(inp: &Inputs, steady: Option<(f64, f64)>) -> f64 {
-    let [a1, a2] = &inp.actuators;
-    let k = a1.k_n_per_mm.abs().max(a2.k_n_per_mm.abs());
-    let held = match steady {
-        Some((t1, t2)) => (-t1 / a2.tau_cool_s).exp().max((-t2 / a1.tau_cool_s).exp()),
-        None => 1.0,
-    };
-    k * (1.0 + held)
-}
-
-fn stall_check(inp: &Inputs, current_a: f64, search: bool, steady: Option<(f64, f64)>) -> Stall {
-    let fall = falling_stiffness(inp);
-    let [a1, a2] = &inp.actuators;
-    let [h1, h2] = &inp.halves;
-    let margin = |i: f64| {
-        fall - centring_stiffness(inp, thermal::steady_halves_s(a1, h1.n_n, a2, h2.n_n, i))
-    };
-    let i_min = a1.i_min_a(h1.n_n).max(a2.i_min_a(h2.n_n));
-    let i_stall = if !(search && i_min.is_finite() && i_min > 0.0) || margin(MAX_CURRENT_A) > 0.0 {
-        None
-    } else {
-        // The held fraction rises with current, so the margin falls: its
-        // zero above I_min is the stall current.
-        let lo = i_min * (1.0 + 1e-9);
-        if margin(lo) <= 0.0 {
-            Some(lo)
-        } else {
-            thermal::root(lo, MAX_CURRENT_A, margin)
+/// The reasons of a verdict in words with numbers.
+fn reason_words(inp: &Inputs, v: &limits::Verdict, stall: Option<&Stall>) -> Vec<String> {
+    let mut out = Vec::new();
+    let g = &inp.beam;
+    match v.reason {
+        None => {}
+        Some(Reason::NotBistable) => out.push(format!(
+            "the beam is not precompressed: flat length {:.3} mm is not longer than the clamp span {:.3} mm, so it is not bistable",
+            g.flat_length_mm, g.span_mm
+        )),
+        Some(Reason::NoForce) => {
+            for (k, h) in inp.halves.iter().enumerate().take(inp.switches as usize) {
+                if h.n_n <= 0.0 {
+                    out.push(format!(
+                        "switch {}: the snap needs no actuator force (N = {:.4} N); check the beam values",
+                        k + 1,
+                        h.n_n
+                    ));
+                }
+            }
         }
-    };
-    // The steady state at this current was solved already (when it pulls).
-    let steady = steady.or_else(|| thermal::steady_halves_s(a1, h1.n_n, a2, h2.n_n, current_a));
-    let centring = centring_stiffness(inp, steady);
-    Stall {
-        falling_stiffness_n_per_mm: fall,
-        centring_stiffness_n_per_mm: centring,
-        margin_n_per_mm: fall - centring,
-        i_stall_a: i_stall,
+        Some(Reason::BelowThreshold) => {
+            for k in 0..inp.switches as usize {
+                if limits::pull_from_ambient_s(inp, k).is_some() {
+                    continue;
+                }
+                let a = &inp.actuators[k];
+                let h = &inp.halves[k];
+                let law = limits::law_alone(inp, k);
+                // Steady thermal force where the heating rate reaches zero.
+                let steady = match law {
+                    thermal::PowerLaw::Linear { p0_w, p1_w_per_c } => {
+                        a.c_t_n_per_c * p0_w / (a.lambda_w_per_c - p1_w_per_c)
+                    }
+                    _ => f64::NAN,
+                };
+                out.push(format!(
+                    "switch {}: supply current {:.3} A is below the threshold I_min = {:.4} A: the actuator's steady thermal force {} never reaches the N = {:.3} N the snap needs",
+                    k + 1,
+                    inp.current_a,
+                    a.i_min_a(h.n_n),
+                    if steady.is_finite() && steady > 0.0 {
+                        format!("{steady:.3} N")
+                    } else {
+                        "(voltage source)".to_string()
+                    },
+                    h.n_n
+                ));
+            }
+        }
+        Some(Reason::Stall) => {
+            let above = stall
+                .and_then(|s| s.i_stall_a)
+                .map_or("stall".to_string(), |v| format!("stall above {v:.3} A"));
+            match (v.steady_halves_s, stall) {
+                (Some(_), Some(s)) => out.push(format!(
+                    "at {:.3} A the released actuator still pulls {:.4} N when the other snaps, above the {:.4} N at which its contact closes again: both contacts close, the current splits, the two pulls balance and the beam stops midway ({above})",
+                    inp.current_a, s.leftover_force_n, s.reset_force_n
+                )),
+                _ => out.push(format!(
+                    "at {:.3} A the released actuator does not cool before the other one snaps (no steady state): heat accumulates until both stay taut and the beam stops midway ({above})",
+                    inp.current_a
+                )),
+            }
+        }
     }
+    out
 }
 
 /// A current for messages: four decimals, or `none` when there is none.

@@ -1,18 +1,25 @@
-//! Time-domain simulation of the oscillator under constant current: both
-//! actuators' temperatures, the beam's two-state machine and the contacts.
+//! Time-domain simulation of the oscillator: both actuators'
+//! temperatures, the beam's state machine and the contacts, integrating
+//! the equations of [`super::limits`] in time.
 //!
-//! The pulling actuator (its contact closed) heats, `C_th dθ/dt = I²R − λθ`;
-//! the released one cools, `C_th dθ/dt = −(C_th/τ_c) θ`. Temperatures are
-//! integrated with classic fourth-order Runge–Kutta at a fixed step; a snap
-//! happens when the pulling actuator's thermal force `c_T θ` reaches the
-//! threshold N of its half (located within the step by linear
-//! interpolation), then the beam spends `snap_duration_s` moving with both
-//! contacts open. The beam centre is quasi-static between snaps: it moves
-//! from `w_rise` toward `w_snap` in proportion to `c_T θ / N`.
+//! A pulling actuator (its contact closed) heats,
+//! `C_th dθ/dt = P(θ) − λθ`, with the power law of the supply
+//! ([`limits::law_alone`]); a released one cools, `dθ/dt = −θ/τ_c`.
+//! Both are integrated together with classic fourth-order Runge–Kutta at a
+//! fixed step. When the pulling actuator's thermal force reaches N (located
+//! within the step by linear interpolation) the contact rule decides: if
+//! the released actuator's leftover force is below the reset force the
+//! beam snaps (both contacts open for `snap_duration_s`, then the other
+//! pulls); otherwise its contact closes again, both actuators are taut and
+//! share the current ([`limits::powers_both_w`]), and the beam stays
+//! midway unless the net pull `c_T (θ_p − θ_o)` ever reaches N: a stall.
+//! The beam centre is quasi-static between snaps: it moves from `w_rise`
+//! toward `w_snap` in proportion to the net pull over N.
 //!
 //! Independent of the closed forms on purpose (numerical integration, event
 //! detection), so agreement between the two is a real check.
 
+use super::limits::{self, Reason};
 use super::Inputs;
 use serde::Serialize;
 
@@ -40,144 +47,216 @@ pub struct Simulation {
     pub periods_s: Vec<f64>,
     /// Mean of the last periods once settled, s.
     pub steady_period_s: Option<f64>,
-    /// First full period, s (from power-on to switch 1's second snap).
+    /// Time from power-on to the first snap, s (for a single switch: its
+    /// delay).
+    pub first_snap_s: Option<f64>,
+    /// First full period, s: `periods_s[0]`, from switch 1's first snap to
+    /// its second.
     pub first_period_s: Option<f64>,
     /// Time from power-on until periods stay within 1 % of steady, s.
     pub transient_s: Option<f64>,
+    /// Time at which both contacts closed and the beam stalled, s.
+    pub stalled_at_s: Option<f64>,
+    /// What stops it, found by the integration (the same codes as the
+    /// closed forms); `None` while it runs.
+    pub reason: Option<Reason>,
+    /// Whether a steady oscillation was found.
+    pub oscillates: bool,
     /// Integration step, s.
     pub dt_s: f64,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    /// One contact closed, that actuator pulls.
+    Pull,
+    /// Both contacts open for the time left, s.
+    Snap(f64),
+    /// Both contacts closed.
+    Stalled,
+}
+
 /// Runs the simulation for `duration_s` with output every `sample_dt_s`.
 pub fn simulate(inp: &Inputs, duration_s: f64, sample_dt_s: f64) -> Simulation {
-    let [a1, a2] = inp.actuators;
-    let acts = [a1, a2];
+    let acts = inp.actuators;
     let n = [inp.halves[0].n_n, inp.halves[1].n_n];
-    let i2 = inp.current_a * inp.current_a;
+    let two = inp.switches == 2;
+    let laws = [limits::law_alone(inp, 0), limits::law_alone(inp, 1)];
     let tau_min = acts
         .iter()
         .map(|a| a.tau_s().min(a.tau_cool_s))
         .fold(f64::INFINITY, f64::min);
     // 200 steps per time constant keep RK4's error far below 1e-6.
     let dt = (tau_min / 200.0).min(sample_dt_s).max(1e-6);
-    let deriv = |k: usize, theta: f64, heating: bool| {
-        let a = &acts[k];
-        if heating {
-            (i2 * a.r_ohm - a.lambda_w_per_c * theta) / a.c_th_ws_per_c
+    let mut out = Simulation {
+        trace: Vec::new(),
+        snaps: Vec::new(),
+        periods_s: Vec::new(),
+        steady_period_s: None,
+        first_snap_s: None,
+        first_period_s: None,
+        transient_s: None,
+        stalled_at_s: None,
+        reason: limits::static_limit(inp),
+        oscillates: false,
+        dt_s: dt,
+    };
+    if out.reason.is_some() {
+        return out;
+    }
+    let deriv = |th: [f64; 2], phase: Phase, pulling: usize| -> [f64; 2] {
+        let mut d = [0.0; 2];
+        let both = if phase == Phase::Stalled {
+            limits::powers_both_w(inp, th)
         } else {
-            -theta / a.tau_cool_s
+            [0.0; 2]
+        };
+        for k in 0..2 {
+            let a = &acts[k];
+            d[k] = match phase {
+                Phase::Pull if k == pulling => a.heating_rate(&laws[k], th[k]),
+                Phase::Stalled => (both[k] - a.lambda_w_per_c * th[k]) / a.c_th_ws_per_c,
+                _ => -th[k] / a.tau_cool_s,
+            };
         }
+        d
     };
-    let rk4 = |k: usize, th: f64, heating: bool, h: f64| {
-        let k1 = deriv(k, th, heating);
-        let k2 = deriv(k, th + 0.5 * h * k1, heating);
-        let k3 = deriv(k, th + 0.5 * h * k2, heating);
-        let k4 = deriv(k, th + h * k3, heating);
-        th + h / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4)
+    let rk4 = |th: [f64; 2], phase: Phase, pulling: usize, h: f64| -> [f64; 2] {
+        let add = |x: [f64; 2], k: [f64; 2], s: f64| [x[0] + s * k[0], x[1] + s * k[1]];
+        let k1 = deriv(th, phase, pulling);
+        let k2 = deriv(add(th, k1, 0.5 * h), phase, pulling);
+        let k3 = deriv(add(th, k2, 0.5 * h), phase, pulling);
+        let k4 = deriv(add(th, k3, h), phase, pulling);
+        [
+            th[0] + h / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0]),
+            th[1] + h / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1]),
+        ]
     };
-    let position = |pulling: usize, theta: f64| {
-        let h = &inp.halves[pulling];
-        let f = (acts[pulling].c_t_n_per_c * theta / h.n_n).clamp(0.0, 1.0);
-        let w = h.w_rise_mm + (h.w_snap_mm - h.w_rise_mm) * f;
-        if pulling == 0 {
+    // Net pull of the pulling actuator over its N: the snap is at 1.
+    let pull = |th: [f64; 2], phase: Phase, p: usize| {
+        let o = p ^ 1;
+        let opp = if phase == Phase::Stalled {
+            acts[o].c_t_n_per_c * th[o]
+        } else {
+            0.0
+        };
+        (acts[p].c_t_n_per_c * th[p] - opp) / n[p]
+    };
+    let position = |p: usize, f: f64| {
+        let h = &inp.halves[p];
+        let w = h.w_rise_mm + (h.w_snap_mm - h.w_rise_mm) * f.clamp(0.0, 1.0);
+        if p == 0 {
             w
         } else {
             -w
         }
     };
-    let two = inp.switches == 2;
     let mut theta = [0.0f64; 2];
     let mut pulling = 0usize;
-    let mut snap_left = 0.0f64; // time left in a snap, s
+    let mut phase = Phase::Pull;
     let mut t = 0.0f64;
     let mut next_sample = 0.0f64;
-    let mut trace = Vec::new();
-    let mut snaps = Vec::new();
     let steps = (duration_s / dt).ceil() as u64;
     let mut done = false;
     for _ in 0..=steps {
-        let in_snap = snap_left > 0.0;
         if t >= next_sample - 1e-12 {
-            let w = if in_snap {
-                // Moving from the snap point to the other apex.
-                let from = position(
-                    pulling ^ 1,
-                    inp.halves[pulling ^ 1].n_n / acts[pulling ^ 1].c_t_n_per_c,
-                );
-                let to = position(pulling, 0.0);
-                let s = 1.0 - snap_left / inp.snap_duration_s.max(1e-12);
-                from + (to - from) * s
-            } else {
-                position(pulling, theta[pulling])
+            let w = match phase {
+                Phase::Snap(left) => {
+                    let from = position(pulling ^ 1, 1.0);
+                    let to = position(pulling, 0.0);
+                    let s = 1.0 - left / inp.snap_duration_s.max(1e-12);
+                    from + (to - from) * s
+                }
+                _ => position(pulling, pull(theta, phase, pulling)),
             };
-            trace.push(Sample {
+            out.trace.push(Sample {
                 t_s: t,
                 w_mm: w,
                 theta_c: theta,
-                closed: [!in_snap && pulling == 0, !in_snap && pulling == 1],
+                closed: match phase {
+                    Phase::Pull => [pulling == 0, pulling == 1],
+                    Phase::Snap(_) => [false, false],
+                    Phase::Stalled => [true, true],
+                },
             });
             next_sample += sample_dt_s;
         }
         if t >= duration_s || done {
             break;
         }
-        let heating = |k: usize| !in_snap && k == pulling;
-        let new = [
-            rk4(0, theta[0], heating(0), dt),
-            rk4(1, theta[1], heating(1), dt),
-        ];
-        if !in_snap {
-            let th_star = n[pulling] / acts[pulling].c_t_n_per_c;
-            if new[pulling] >= th_star {
-                // Linear interpolation of the crossing inside the step.
-                let frac =
-                    ((th_star - theta[pulling]) / (new[pulling] - theta[pulling])).clamp(0.0, 1.0);
-                let t_snap = t + frac * dt;
-                snaps.push((t_snap, pulling as u8 + 1));
-                if !two {
-                    // A single switch opens once and stays open.
-                    done = true;
+        // One step, split at events.
+        let mut left = dt;
+        while left > 0.0 {
+            match phase {
+                Phase::Snap(s_left) => {
+                    let h = s_left.min(left);
+                    theta = rk4(theta, phase, pulling, h);
+                    left -= h;
+                    phase = if s_left - h <= 1e-15 {
+                        Phase::Pull
+                    } else {
+                        Phase::Snap(s_left - h)
+                    };
                 }
-                // Finish the step: the remainder with both contacts as
-                // after the snap.
-                let rest = dt * (1.0 - frac);
-                let mut th = [0.0; 2];
-                for (k, v) in th.iter_mut().enumerate() {
-                    *v = rk4(k, theta[k], k == pulling, frac * dt);
+                Phase::Pull | Phase::Stalled => {
+                    let new = rk4(theta, phase, pulling, left);
+                    let (f0, f1) = (pull(theta, phase, pulling), pull(new, phase, pulling));
+                    if f1 < 1.0 {
+                        theta = new;
+                        break;
+                    }
+                    // Linear interpolation of the crossing inside the step.
+                    let frac = ((1.0 - f0) / (f1 - f0)).clamp(0.0, 1.0);
+                    let h = frac * left;
+                    theta = rk4(theta, phase, pulling, h);
+                    let t_event = t + (dt - left) + h;
+                    left -= h;
+                    let o = pulling ^ 1;
+                    let leftover = acts[o].c_t_n_per_c * theta[o];
+                    if two && phase == Phase::Pull && leftover >= limits::reset_force_n(inp, o) {
+                        // The released contact closes again: both pull.
+                        phase = Phase::Stalled;
+                        out.stalled_at_s.get_or_insert(t_event);
+                        continue;
+                    }
+                    out.snaps.push((t_event, pulling as u8 + 1));
+                    if !two {
+                        done = true;
+                        break;
+                    }
+                    pulling = o;
+                    phase = if inp.snap_duration_s > 0.0 {
+                        Phase::Snap(inp.snap_duration_s)
+                    } else {
+                        Phase::Pull
+                    };
                 }
-                let old = pulling;
-                if two {
-                    pulling ^= 1;
-                }
-                snap_left = inp.snap_duration_s;
-                let heat_after = |k: usize| snap_left <= 0.0 && two && k == pulling;
-                for (k, v) in th.iter_mut().enumerate() {
-                    *v = rk4(k, *v, heat_after(k) && k != old, rest);
-                }
-                snap_left = (snap_left - rest).max(0.0);
-                theta = th;
-                t += dt;
-                continue;
             }
-        } else {
-            snap_left = (snap_left - dt).max(0.0);
         }
-        theta = new;
         t += dt;
     }
-    let ones: Vec<f64> = snaps.iter().filter(|s| s.1 == 1).map(|s| s.0).collect();
-    let periods: Vec<f64> = ones.windows(2).map(|w| w[1] - w[0]).collect();
-    let first_period = ones.get(1).copied();
-    let (steady, transient) = settle(&periods, &ones);
-    Simulation {
-        trace,
-        snaps,
-        periods_s: periods,
-        steady_period_s: steady,
-        first_period_s: first_period,
-        transient_s: transient,
-        dt_s: dt,
+    let ones: Vec<f64> = out.snaps.iter().filter(|s| s.1 == 1).map(|s| s.0).collect();
+    out.periods_s = ones.windows(2).map(|w| w[1] - w[0]).collect();
+    out.first_snap_s = out.snaps.first().map(|s| s.0);
+    out.first_period_s = out.periods_s.first().copied();
+    let (steady, transient) = settle(&out.periods_s, &ones);
+    out.steady_period_s = steady;
+    out.transient_s = transient;
+    out.oscillates = two && steady.is_some() && phase != Phase::Stalled;
+    if phase == Phase::Stalled {
+        out.reason = Some(Reason::Stall);
+        out.steady_period_s = None;
+    } else if out.snaps.is_empty() || (!two && !done) {
+        // No snap: below the threshold when the pulling actuator has
+        // settled short of it (its heating rate has died away).
+        let a = &acts[pulling];
+        let rate = a.heating_rate(&laws[pulling], theta[pulling]);
+        let settled = rate * a.tau_s() < 1e-3 * a.theta_for_c(n[pulling]);
+        if settled && pull(theta, phase, pulling) < 1.0 {
+            out.reason = Some(Reason::BelowThreshold);
+        }
     }
+    out
 }
 
 /// Steady period (mean of the last three periods) and the time after which

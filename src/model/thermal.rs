@@ -1,13 +1,17 @@
-//! First-order thermal actuator: `C_th dθ/dt = I² R − λ θ`, force
-//! `F = c_T θ + k x`. Closed forms for one pull and for the steady state.
+//! First-order thermal actuator: `C_th dθ/dt = P(θ) − λ θ`, force
+//! `F = c_T θ + k x`, resistance `R(θ) = R0 (1 + α θ)`. Closed forms for
+//! one pull and for the steady state; a quadrature where the supply makes
+//! the heating non-linear (a voltage source with α ≠ 0).
 
 /// Constants of one actuator at its actual length.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct ActuatorConstants {
     /// Length between anchors, mm.
     pub length_mm: f64,
-    /// Resistance R, Ω.
+    /// Resistance R0 at ambient, Ω.
     pub r_ohm: f64,
+    /// Temperature coefficient α of the resistance, 1/°C (0: constant R).
+    pub alpha_per_c: f64,
     /// Spring constant k, N/mm (negative).
     pub k_n_per_mm: f64,
     /// Thermal force coefficient c_T, N/°C.
@@ -20,41 +24,139 @@ pub struct ActuatorConstants {
     pub tau_cool_s: f64,
 }
 
+/// Joule power of one actuator as a function of its temperature rise.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PowerLaw {
+    /// `P = p0 + p1 θ`: a current source (`p0 = I² R0`, `p1 = I² R0 α`),
+    /// or any supply when α = 0.
+    Linear {
+        /// Power at ambient, W.
+        p0_w: f64,
+        /// Rise of the power per °C, W/°C.
+        p1_w_per_c: f64,
+    },
+    /// A voltage source behind a series resistance (internal plus
+    /// contact): `P = V² R(θ) / (R_s + R(θ))²`.
+    Divider {
+        /// Source voltage, V.
+        voltage_v: f64,
+        /// Series resistance, Ω.
+        series_ohm: f64,
+    },
+}
+
 impl ActuatorConstants {
     /// Heating time constant τ = C_th / λ, s.
     pub fn tau_s(&self) -> f64 {
         self.c_th_ws_per_c / self.lambda_w_per_c
     }
 
+    /// Resistance at temperature rise `theta_c`, Ω.
+    pub fn r_at_ohm(&self, theta_c: f64) -> f64 {
+        self.r_ohm * (1.0 + self.alpha_per_c * theta_c)
+    }
+
+    /// Temperature rise at which the thermal force equals `n_n`, °C.
+    pub fn theta_for_c(&self, n_n: f64) -> f64 {
+        n_n / self.c_t_n_per_c
+    }
+
+    /// Power law of a constant current `current_a` through this actuator.
+    pub fn current_law(&self, current_a: f64) -> PowerLaw {
+        let p0 = current_a * current_a * self.r_ohm;
+        PowerLaw::Linear {
+            p0_w: p0,
+            p1_w_per_c: p0 * self.alpha_per_c,
+        }
+    }
+
+    /// Joule power under `law` at temperature rise `theta_c`, W.
+    pub fn power_w(&self, law: &PowerLaw, theta_c: f64) -> f64 {
+        match *law {
+            PowerLaw::Linear { p0_w, p1_w_per_c } => p0_w + p1_w_per_c * theta_c,
+            PowerLaw::Divider {
+                voltage_v,
+                series_ohm,
+            } => {
+                let r = self.r_at_ohm(theta_c);
+                voltage_v * voltage_v * r / ((series_ohm + r) * (series_ohm + r))
+            }
+        }
+    }
+
+    /// Heating rate dθ/dt under `law`, °C/s.
+    pub fn heating_rate(&self, law: &PowerLaw, theta_c: f64) -> f64 {
+        (self.power_w(law, theta_c) - self.lambda_w_per_c * theta_c) / self.c_th_ws_per_c
+    }
+
     /// Threshold ratio x = λ N / (c_T I² R): the fraction of the steady
-    /// temperature rise the pull needs. Oscillation needs x < 1.
+    /// temperature rise the pull needs at constant R. Oscillation needs
+    /// x < 1.
     pub fn x(&self, n_n: f64, current_a: f64) -> f64 {
         self.lambda_w_per_c * n_n / (self.c_t_n_per_c * current_a * current_a * self.r_ohm)
     }
 
-    /// Threshold current I_min = sqrt(λ N / (c_T R)), A (Eq. 3).
+    /// Threshold current of a current source, A: Eq. 3,
+    /// `sqrt(λ N / (c_T R0 (1 + α θ*)))` with θ* = N / c_T (α = 0 is the
+    /// paper's form).
     pub fn i_min_a(&self, n_n: f64) -> f64 {
-        (self.lambda_w_per_c * n_n / (self.c_t_n_per_c * self.r_ohm)).sqrt()
+        let grow = 1.0 + self.alpha_per_c * self.theta_for_c(n_n);
+        (self.lambda_w_per_c * n_n / (self.c_t_n_per_c * self.r_ohm * grow)).sqrt()
     }
 
-    /// Pull time from ambient to the threshold, s (half of Eq. 2); `None`
-    /// when the current cannot reach it.
+    /// Time to heat from `from_c` to `to_c` under `law`, s; `None` when the
+    /// heating stalls below `to_c` (the steady rise is lower).
+    pub fn heat_time_s(&self, law: &PowerLaw, from_c: f64, to_c: f64) -> Option<f64> {
+        if from_c >= to_c {
+            return Some(0.0);
+        }
+        match *law {
+            PowerLaw::Linear { p0_w, p1_w_per_c } => {
+                let le = self.lambda_w_per_c - p1_w_per_c;
+                if le.abs() <= 1e-12 * self.lambda_w_per_c {
+                    return (p0_w > 0.0).then(|| self.c_th_ws_per_c * (to_c - from_c) / p0_w);
+                }
+                let inf = p0_w / le;
+                if le > 0.0 && to_c >= inf {
+                    return None;
+                }
+                let t = self.c_th_ws_per_c / le * ((inf - from_c) / (inf - to_c)).ln();
+                (t.is_finite() && t >= 0.0).then_some(t)
+            }
+            PowerLaw::Divider { .. } => {
+                // The rate must stay positive over the whole rise.
+                let n = 64;
+                let ok = (0..=n).all(|k| {
+                    let th = from_c + (to_c - from_c) * k as f64 / n as f64;
+                    self.heating_rate(law, th) > 0.0
+                });
+                if !ok {
+                    return None;
+                }
+                let f = |th: f64| 1.0 / self.heating_rate(law, th);
+                Some(simpson(&f, from_c, to_c, 1e-10, 40))
+            }
+        }
+    }
+
+    /// Pull time from ambient to the threshold N at constant current, s
+    /// (half of Eq. 2 when α = 0); `None` when the current cannot reach it.
     pub fn pull_from_ambient_s(&self, n_n: f64, current_a: f64) -> Option<f64> {
-        let x = self.x(n_n, current_a);
-        (x < 1.0 && x > 0.0).then(|| -self.tau_s() * (1.0 - x).ln())
-    }
-
-    /// Steady pull time when each pull starts warm: the released actuator
-    /// cooled for `other_half_s` with τ_c from the threshold temperature.
-    /// Solves θ* = θ∞ + (θ* e^(−T_o/τ_c) − θ∞) e^(−T/τ) for T, s.
-    pub fn pull_from_warm_s(&self, n_n: f64, current_a: f64, other_half_s: f64) -> Option<f64> {
-        let x = self.x(n_n, current_a);
-        if !(x > 0.0 && x < 1.0) {
+        if !(n_n > 0.0 && current_a > 0.0) {
             return None;
         }
-        let start = x * (-other_half_s / self.tau_cool_s).exp();
-        // θ/θ∞ rises from `start` to x.
-        Some(-self.tau_s() * ((1.0 - x) / (1.0 - start)).ln())
+        self.heat_time_s(&self.current_law(current_a), 0.0, self.theta_for_c(n_n))
+    }
+
+    /// Steady pull time under `law` when the pull starts warm: the
+    /// released actuator cooled for `cooled_s` with τ_c from the threshold
+    /// temperature, s.
+    pub fn pull_from_warm_s(&self, law: &PowerLaw, n_n: f64, cooled_s: f64) -> Option<f64> {
+        let th = self.theta_for_c(n_n);
+        if th.is_nan() || th <= 0.0 {
+            return None;
+        }
+        self.heat_time_s(law, th * (-cooled_s / self.tau_cool_s).exp(), th)
     }
 
     /// Time for the released actuator's leftover thermal force to fall from
@@ -64,37 +166,87 @@ impl ActuatorConstants {
     }
 }
 
+/// Adaptive Simpson quadrature of `f` on `[a, b]` to absolute tolerance
+/// `eps`. Written here (20 lines) because the one integrand is smooth and
+/// positive on a known interval; a quadrature crate would add a dependency
+/// for this one call.
+fn simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, eps: f64, depth: u32) -> f64 {
+    /// One panel: its ends `[a, b]`, `f` at a, the middle and b, and its
+    /// Simpson estimate.
+    fn rec(
+        f: &dyn Fn(f64) -> f64,
+        ab: [f64; 2],
+        fs: [f64; 3],
+        whole: f64,
+        eps: f64,
+        depth: u32,
+    ) -> f64 {
+        let [a, b] = ab;
+        let [fa, fm, fb] = fs;
+        let m = 0.5 * (a + b);
+        let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
+        let (flm, frm) = (f(lm), f(rm));
+        let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
+        let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+        let d = left + right - whole;
+        if depth == 0 || d.abs() <= 15.0 * eps {
+            return left + right + d / 15.0;
+        }
+        rec(f, [a, m], [fa, flm, fm], left, eps / 2.0, depth - 1)
+            + rec(f, [m, b], [fm, frm, fb], right, eps / 2.0, depth - 1)
+    }
+    let (fa, fb, fm) = (f(a), f(b), f(0.5 * (a + b)));
+    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+    rec(f, [a, b], [fa, fm, fb], whole, eps, depth)
+}
+
+/// One half of the oscillator for the steady-state solver: the pulling
+/// actuator, its power law with its contact closed, and its threshold N.
+#[derive(Clone, Copy, Debug)]
+pub struct Half<'a> {
+    /// The pulling actuator.
+    pub actuator: &'a ActuatorConstants,
+    /// Its Joule power while its contact is closed.
+    pub law: PowerLaw,
+    /// Net force its pull must reach, N.
+    pub n_n: f64,
+}
+
 /// Steady-state half-periods of two alternating actuators with leftover
-/// heat (each pull starts where the other half's cooling left it).
+/// heat: each pull starts where its cooling (the other half plus two snaps
+/// of `snap_s`, both contacts open) left it.
 ///
-/// For identical halves this is the closed form of BRIEF §2:
-/// `(1 − u^(1+r)) / (1 − u) = 1/x`, `u = e^(−T_half/τ)`, `r = τ/τ_c`.
-/// In general the steady half-period of switch 1 is the positive fixed
+/// For identical halves and no snap time this is the closed form of BRIEF
+/// §2: `(1 − u^(1+r)) / (1 − u) = 1/x`, `u = e^(−T_half/τ)`, `r = τ/τ_c`.
+/// In general the steady half-period of half `a` is the positive fixed
 /// point of `T ↦ g_a(g_b(T))`, where `g` maps the other half's length to
-/// this half's pull time. `T = 0` is always a fixed point (heat
-/// accumulation); the positive one is found by bisection between a tiny
-/// time and the pull from ambient (the longest possible). Returns `None`
-/// when no positive steady state exists.
-pub fn steady_halves_s(
-    a: &ActuatorConstants,
-    n_a: f64,
-    b: &ActuatorConstants,
-    n_b: f64,
-    current_a: f64,
-) -> Option<(f64, f64)> {
-    let t_max = a.pull_from_ambient_s(n_a, current_a)?;
-    b.pull_from_ambient_s(n_b, current_a)?;
-    let round = |t: f64| -> Option<f64> {
-        let tb = b.pull_from_warm_s(n_b, current_a, t)?;
-        a.pull_from_warm_s(n_a, current_a, tb)
+/// this half's pull time. With no snap time `T = 0` is always a fixed point
+/// (heat accumulation); the positive one is found by Brent's method
+/// between a tiny time and the pull from ambient (the longest possible).
+/// Returns `None` when no positive steady state exists.
+pub fn steady_halves_s(a: &Half, b: &Half, snap_s: f64) -> Option<(f64, f64)> {
+    let from_ambient = |h: &Half| {
+        h.actuator
+            .heat_time_s(&h.law, 0.0, h.actuator.theta_for_c(h.n_n))
     };
+    let t_max = from_ambient(a)?;
+    from_ambient(b)?;
+    let g = |h: &Half, other_s: f64| {
+        h.actuator
+            .pull_from_warm_s(&h.law, h.n_n, other_s + 2.0 * snap_s)
+    };
+    let round = |t: f64| -> Option<f64> { g(a, g(b, t)?) };
     let h = |t: f64| round(t).map_or(f64::NAN, |r| r - t);
     let lo = t_max * 1e-9;
     if h(lo).is_nan() || h(lo) <= 0.0 {
         return None;
     }
+    if h(t_max) >= 0.0 {
+        // Fully cooled: each pull is a pull from ambient.
+        return Some((t_max, g(b, t_max)?));
+    }
     let ta = root(lo, t_max, h)?;
-    let tb = b.pull_from_warm_s(n_b, current_a, ta)?;
+    let tb = g(b, ta)?;
     (ta > 1e-9 && tb > 1e-9).then_some((ta, tb))
 }
 
@@ -156,6 +308,7 @@ mod tests {
             c_t_n_per_c: 1.6e-2,
             c_th_ws_per_c: 2.99e-2,
             lambda_w_per_c: 2.31e-2,
+            alpha_per_c: 0.0,
             tau_cool_s: 2.99e-2 / 2.31e-2,
         }
     }
@@ -175,11 +328,37 @@ mod tests {
         let a = reference();
         let n = 0.7644;
         for i in [0.56, 0.60, 0.63, 0.70] {
-            let (h1, h2) = steady_halves_s(&a, n, &a, n, i).unwrap();
+            let half = Half {
+                actuator: &a,
+                law: a.current_law(i),
+                n_n: n,
+            };
+            let (h1, h2) = steady_halves_s(&half, &half, 0.0).unwrap();
             let closed = symmetric_leftover_half_s(a.x(n, i), a.tau_s(), a.tau_cool_s).unwrap();
             assert!((h1 - closed).abs() < 1e-9 * closed, "{i}: {h1} vs {closed}");
             assert!((h1 - h2).abs() < 1e-9 * closed);
         }
+    }
+
+    #[test]
+    fn alpha_zero_is_eq2_and_alpha_matches_a_numeric_integral() {
+        let mut a = reference();
+        let n = 0.7644;
+        let eq2 = -a.tau_s() * (1.0 - a.x(n, 0.6)).ln();
+        assert!((a.pull_from_ambient_s(n, 0.6).unwrap() - eq2).abs() < 1e-12);
+        a.alpha_per_c = 2e-3;
+        let closed = a.pull_from_ambient_s(n, 0.6).unwrap();
+        // Same ODE through the quadrature path: a voltage source with no
+        // series resistance is V²/R, so integrate the current law directly.
+        let law = a.current_law(0.6);
+        let f = |th: f64| 1.0 / a.heating_rate(&law, th);
+        let numeric = simpson(&f, 0.0, a.theta_for_c(n), 1e-12, 40);
+        assert!((closed - numeric).abs() < 1e-8, "{closed} vs {numeric}");
+        assert!(closed < eq2, "a rising R heats faster: {closed} vs {eq2}");
+        // Threshold with α: the steady rise equals θ* exactly there.
+        let i = a.i_min_a(n);
+        assert!(a.pull_from_ambient_s(n, i * 1.0001).is_some());
+        assert!(a.pull_from_ambient_s(n, i * 0.9999).is_none());
     }
 
     #[test]

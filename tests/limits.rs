@@ -1,0 +1,162 @@
+//! One limits model: `period` (the closed forms) and `simulate` (the time
+//! integration) agree on the verdict, the reason and the period, and the
+//! paper's window and measured periods come out of the default model.
+
+mod common;
+use common::reference;
+use cutfold::model::simulate::simulate;
+use cutfold::model::Reason;
+
+#[test]
+fn period_and_simulate_agree_from_0_50_to_0_80_a() {
+    let mut seen = Vec::new();
+    for step in 0..=30 {
+        let i = 0.50 + 0.01 * step as f64;
+        let b = reference(&[&format!("supply.current_a={i:.2}")]);
+        let p = &b.prediction;
+        let duration = p.t_osc_eq2_s.map_or(60.0, |t| (15.0 * t).max(60.0));
+        let sim = simulate(&b.inputs, duration, 0.05);
+        assert_eq!(
+            p.limit, sim.reason,
+            "{i:.2} A: period says {:?}, simulate says {:?}",
+            p.limit, sim.reason
+        );
+        assert_eq!(p.oscillates, sim.oscillates, "{i:.2} A");
+        if p.oscillates {
+            let (t, s) = (p.t_osc_s.unwrap(), sim.steady_period_s.unwrap());
+            assert!((s - t).abs() < 0.01 * t, "{i:.2} A: {t} vs {s}");
+        }
+        seen.push((i, p.limit));
+    }
+    // The verdicts a user would see: below threshold, runs, stalls.
+    let code = |i: f64| {
+        seen.iter()
+            .find(|(x, _)| (x - i).abs() < 1e-9)
+            .and_then(|s| s.1)
+    };
+    assert_eq!(code(0.53), Some(Reason::BelowThreshold));
+    assert_eq!(code(0.54), None);
+    assert_eq!(code(0.63), None);
+    assert_eq!(code(0.64), None);
+    assert_eq!(code(0.65), Some(Reason::Stall));
+    assert_eq!(code(0.80), Some(Reason::Stall));
+}
+
+#[test]
+fn the_window_is_the_papers() {
+    let b = reference(&[]);
+    let (lo, hi) = b.prediction.window_a.unwrap();
+    let hi = hi.unwrap();
+    assert!((lo - 0.54).abs() <= 0.01, "{lo}");
+    assert!((hi - 0.63).abs() <= 0.02, "{hi}");
+    assert!((hi - 0.643).abs() < 1e-3, "{hi}");
+    // The reset fraction is calibrated on the constants fitted to the two
+    // measured periods: they stall at 0.635 A.
+    let fitted = reference(&[
+        "environment.preset=custom",
+        "environment.c_th_ws_per_c=2.876866e-2",
+        "environment.lambda_w_per_c=2.254099e-2",
+    ]);
+    let hi = fitted.prediction.window_a.unwrap().1.unwrap();
+    assert!((hi - 0.635).abs() < 5e-4, "{hi}");
+}
+
+#[test]
+fn the_default_model_has_the_measured_ratio() {
+    let t = |i: f64| {
+        reference(&[&format!("supply.current_a={i}")])
+            .prediction
+            .t_osc_s
+            .unwrap()
+    };
+    let ratio = t(0.60) / t(0.63);
+    assert!((ratio / 1.248 - 1.0).abs() < 0.03, "{ratio}");
+    // The paper's cooling-as-fast-as-heating misses it.
+    let r1 = |i: f64| {
+        reference(&[
+            &format!("supply.current_a={i}"),
+            "environment.cooling_ratio=1",
+            "model.cooling_fraction=0.5",
+        ])
+        .prediction
+        .t_osc_s
+        .unwrap()
+    };
+    assert!(r1(0.60) / r1(0.63) > 1.4);
+}
+
+#[test]
+fn alpha_zero_gives_eq2_exactly() {
+    let b = reference(&["actuator.alpha_per_c=0", "model.heat=eq2"]);
+    let a = &b.inputs.actuators[0];
+    let n = b.inputs.halves[0].n_n;
+    let x = a.lambda_w_per_c * n / (a.c_t_n_per_c * 0.36 * a.r_ohm);
+    let eq2 = -2.0 * a.c_th_ws_per_c / a.lambda_w_per_c * (1.0 - x).ln();
+    let t = b.prediction.t_osc_s.unwrap();
+    assert!((t - eq2).abs() < 1e-9, "{t} vs {eq2}");
+    let i_min = (a.lambda_w_per_c * n / (a.c_t_n_per_c * a.r_ohm)).sqrt();
+    assert!((b.prediction.i_min_a.unwrap() - i_min).abs() < 1e-12);
+    // A resistance that rises with temperature heats faster.
+    let hot = reference(&["actuator.alpha_per_c=0.002", "model.heat=eq2"]);
+    assert!(hot.prediction.t_osc_s.unwrap() < t - 0.05);
+}
+
+#[test]
+fn a_voltage_source_matches_the_current_it_drives() {
+    // 0.6 A through 3.8 Ω plus 1 Ω internal and 0.2 Ω contact: 3.0 V.
+    let v = reference(&[
+        "supply.voltage_v=3.0",
+        "supply.internal_ohm=1.0",
+        "supply.contact_ohm=0.2",
+    ]);
+    let c = reference(&[]);
+    let (tv, tc) = (v.prediction.t_osc_s.unwrap(), c.prediction.t_osc_s.unwrap());
+    assert!((tv - tc).abs() < 1e-9, "{tv} vs {tc}");
+    let w = &c.prediction.power_w[0];
+    assert!((w.at_ambient_w - 0.36 * 3.8).abs() < 1e-12);
+    // With α the battery's current falls as R rises: slower than a current
+    // source with the same α, and the simulation integrates the same law.
+    let vb = reference(&[
+        "supply.voltage_v=3.0",
+        "supply.internal_ohm=1.0",
+        "supply.contact_ohm=0.2",
+        "actuator.alpha_per_c=0.002",
+    ]);
+    let cb = reference(&["actuator.alpha_per_c=0.002"]);
+    let (tv, tc) = (
+        vb.prediction.t_osc_s.unwrap(),
+        cb.prediction.t_osc_s.unwrap(),
+    );
+    assert!(tv > tc, "{tv} vs {tc}");
+    let sim = simulate(&vb.inputs, 60.0, 0.05);
+    let s = sim.steady_period_s.unwrap();
+    assert!((s - tv).abs() < 0.01 * tv, "{s} vs {tv}");
+}
+
+#[test]
+fn a_single_switch_reports_a_delay_not_a_period() {
+    let b = common::template("templates/switch.toml", &[]);
+    let p = &b.prediction;
+    assert!(!p.oscillates);
+    assert!(p.t_osc_s.is_none());
+    let d = p.delay_s.unwrap();
+    assert!(d > 1.0 && d < 5.0, "{d}");
+    let sim = simulate(&b.inputs, 30.0, 0.05);
+    assert!((sim.first_snap_s.unwrap() - d).abs() < 1e-3);
+    let json = cutfold::export::json::report(&b);
+    assert_eq!(json["period"]["oscillates"], false);
+    assert!(json["period"]["delay_s"].as_f64().is_some());
+    assert!(!b.sheet.labels.iter().any(|l| l.text.contains("switch 2")));
+}
+
+#[test]
+fn below_the_threshold_there_is_no_stall_wording() {
+    let p = reference(&["supply.current_a=0.50"]).prediction;
+    assert_eq!(p.limit, Some(Reason::BelowThreshold));
+    assert!(
+        p.reasons.iter().all(|r| !r.contains("stall")),
+        "{:?}",
+        p.reasons
+    );
+    assert!(p.warnings.iter().all(|r| !r.contains("stall")));
+}
