@@ -1,4 +1,5 @@
-//! Benchmarks: one period evaluation, and a 10^6-point current sweep.
+//! Benchmarks: one period evaluation, the tolerance Monte Carlo, and a
+//! 10^6-point current sweep.
 //!
 //!     cargo bench --bench model
 
@@ -32,6 +33,15 @@ fn bench(c: &mut Criterion) {
                 false,
             )
         })
+    });
+    let derived = model::DerivedGeometry {
+        actuator_length_mm: [inp.actuators[0].length_mm, inp.actuators[1].length_mm],
+        switches: inp.switches,
+        beam: inp.beam,
+    };
+    assert_eq!(study.design.tolerance.samples, 1000);
+    c.bench_function("tolerance: 1000 Monte Carlo samples + sensitivities", |b| {
+        b.iter(|| model::tolerance::analyse(black_box(&study.design), &derived))
     });
     let vary = [Vary::parse("supply.current_a=0.5:0.7:0.0000002").unwrap()];
     assert_eq!(vary[0].count(), 1_000_001);

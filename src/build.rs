@@ -71,6 +71,8 @@ pub struct Built {
     pub inputs: Inputs,
     /// Model output.
     pub prediction: Prediction,
+    /// Period band and sensitivities from the declared tolerances.
+    pub tolerance: model::tolerance::Analysis,
 }
 
 enum Kind {
@@ -251,7 +253,9 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     };
     let inputs = model::resolve(design, &derived);
     let prediction = model::predict(&inputs);
-    annotate(&mut sheet, design, &prediction, derived.switches);
+    let tolerance = model::tolerance::analyse(design, &derived);
+    let band = model::tolerance::band_text(&tolerance);
+    annotate(&mut sheet, design, &prediction, derived.switches, band);
     Ok(Built {
         design: design.clone(),
         parts: resolved,
@@ -267,6 +271,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         folded,
         inputs,
         prediction,
+        tolerance,
     })
 }
 
@@ -337,7 +342,14 @@ fn clamp_geometry(
 }
 
 /// Writes the prediction onto the ANNOTATE layer, below the sheet.
-fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction, switches: u32) {
+fn annotate(
+    sheet: &mut Sheet,
+    design: &Design,
+    p: &Prediction,
+    switches: u32,
+    band: Option<String>,
+) {
+    let band = band.map_or(String::new(), |b| format!(", {b}"));
     let bb = sheet.bounding_box();
     let h = 3.0;
     let mut lines = vec![format!(
@@ -349,7 +361,7 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction, switches: u32) {
     )];
     match p.delay_s.or(p.t_osc_s) {
         Some(t) if switches == 1 => lines.push(format!(
-            "predicted delay {:.3} s at {:.3} A ({} model, {}); opens above {} A",
+            "predicted delay {:.3} s{band} at {:.3} A ({} model, {}); opens above {} A",
             t,
             p.current_a,
             p.model,
@@ -357,7 +369,7 @@ fn annotate(sheet: &mut Sheet, design: &Design, p: &Prediction, switches: u32) {
             amps(p.i_min_a)
         )),
         Some(t) => lines.push(format!(
-            "predicted period {:.3} s at {:.3} A ({} model, {}); oscillates above {} A",
+            "predicted period {:.3} s{band} at {:.3} A ({} model, {}); oscillates above {} A",
             t,
             p.current_a,
             p.model,

@@ -60,6 +60,11 @@ enum Command {
     ///
     /// Example: cutfold simulate templates/oscillator.toml --duration 60 -o out/
     Simulate(SimulateArgs),
+    /// Period band (seeded Monte Carlo over the template's [tolerance]) and
+    /// ranked sensitivities d ln T / d ln x.
+    ///
+    /// Example: cutfold tolerance templates/oscillator.toml --set tolerance.cut_mm=0.1 --json
+    Tolerance(PeriodArgs),
     /// Design-rule check: open or self-crossing contours, overlaps, folds
     /// that cross holes or end inside the sheet, features narrower than the
     /// profile's minimum, holes too small for the kerf, stock size. Exits
@@ -577,6 +582,19 @@ fn run_period(args: &PeriodArgs) -> Result<ExitCode, Fail> {
     })
 }
 
+fn run_tolerance(args: &PeriodArgs) -> Result<ExitCode, Fail> {
+    let (_, built) = load(&args.design)?;
+    let t = &built.tolerance;
+    if args.json {
+        let v = export::json::round(serde_json::to_value(t).unwrap_or_default());
+        println!("{}", serde_json::to_string_pretty(&v).unwrap_or_default());
+    } else {
+        println!("{}", summary(&built));
+        print!("{}", cutfold::model::tolerance::report_text(t));
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 fn constants_text(built: &Built) -> String {
     let p = &built.prediction;
     let i = &built.inputs;
@@ -654,6 +672,18 @@ fn constants_text(built: &Built) -> String {
             h.n_n
         ));
     }
+    let sp = &i.snap_prediction;
+    s.push_str(&format!(
+        "  snap from geometry (ideal beam theory): F_snap {:.3} N (inextensible) to {:.3} N (mode 2 held) vs calibrated {:.3} N, ratio {:.2} to {:.2}; w_rise {:.3} mm vs {:.3} mm, ratio {:.3}\n",
+        sp.f_snap_inextensible_n,
+        sp.f_snap_mode2_held_n,
+        sp.calibrated_f_snap_n,
+        sp.f_snap_inextensible_ratio,
+        sp.f_snap_mode2_held_ratio,
+        sp.w_rise_mm,
+        sp.calibrated_w_rise_mm,
+        sp.w_rise_ratio
+    ));
     let b = &i.beam;
     s.push_str(&format!(
         "  beam: span {:.3} mm [folded sheet], flat length {:.3} mm, precompression {:.4} mm, rise {:.4} mm\n",
@@ -697,6 +727,7 @@ fn main() -> ExitCode {
         Some(Command::Sweep(a)) => run_sweep(&a),
         Some(Command::Solve(a)) => run_solve(&a),
         Some(Command::Simulate(a)) => run_simulate(&a),
+        Some(Command::Tolerance(a)) => run_tolerance(&a),
         Some(Command::Check(a)) => run_check(&a),
         Some(Command::Panel(a)) => run_panel(&a),
     };

@@ -71,6 +71,9 @@ pub struct Design {
     /// Period model options.
     #[serde(default)]
     pub model: ModelOptions,
+    /// Declared tolerances for the period band.
+    #[serde(default)]
+    pub tolerance: Tolerances,
     /// Parts by instance name; each table has a `kind` and that component's
     /// parameters.
     #[serde(default)]
@@ -270,6 +273,44 @@ impl Default for ModelOptions {
             heat: "leftover".into(),
             cooling_fraction: crate::model::paper::RESET_FRACTION,
             snap_duration_s: 0.0,
+        }
+    }
+}
+
+/// Declared tolerances (± half-widths, drawn uniformly) for the period
+/// band; see `docs/model.md`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Tolerances {
+    /// Cut position, mm (0.05 laser; use 0.1 for a blade cutter).
+    pub cut_mm: f64,
+    /// Fold angle of each frame wall, degrees.
+    pub fold_deg: f64,
+    /// Actuator resistance, relative.
+    pub resistance_rel: f64,
+    /// Actuator spring constant, relative.
+    pub stiffness_rel: f64,
+    /// Heat capacity C_th, relative.
+    pub c_th_rel: f64,
+    /// Heat loss coefficient λ, relative.
+    pub lambda_rel: f64,
+    /// Monte Carlo samples.
+    pub samples: u32,
+    /// Seed of the random stream.
+    pub seed: u64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            cut_mm: 0.05,
+            fold_deg: 2.0,
+            resistance_rel: 0.05,
+            stiffness_rel: 0.10,
+            c_th_rel: 0.04,
+            lambda_rel: 0.025,
+            samples: 1000,
+            seed: 1,
         }
     }
 }
@@ -790,6 +831,7 @@ pub fn check(d: &Design) -> Result<(), (String, String)> {
         10.0,
         "s",
     )?;
+    crate::model::tolerance::check(&d.tolerance)?;
     for (name, part) in &d.parts {
         if !part.contains_key("kind") {
             return Err((

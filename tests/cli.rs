@@ -231,3 +231,17 @@ fn output_does_not_depend_on_the_time_zone() {
         );
     }
 }
+
+#[test]
+fn tolerance_json_is_deterministic() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = cutfold(&["tolerance", "--json"], dir.path());
+    assert!(a.status.success(), "{}", stderr(&a));
+    let b = cutfold(&["tolerance", "--json"], dir.path());
+    assert_eq!(a.stdout, b.stdout);
+    let v: serde_json::Value = serde_json::from_slice(&a.stdout).unwrap();
+    assert!(v["t_osc_band_s"][0].as_f64().unwrap() < 4.24);
+    assert!(v["sensitivities"].as_array().unwrap().len() >= 8);
+    let t = cutfold(&["tolerance"], dir.path());
+    assert!(String::from_utf8_lossy(&t.stdout).contains("90 % band"));
+}

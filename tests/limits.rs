@@ -160,3 +160,74 @@ fn below_the_threshold_there_is_no_stall_wording() {
     );
     assert!(p.warnings.iter().all(|r| !r.contains("stall")));
 }
+
+#[test]
+fn every_template_reports_a_band_and_ranked_sensitivities() {
+    for t in common::templates() {
+        let b = common::template(&t, &[]);
+        let json = cutfold::export::json::report(&b);
+        let band = &json["tolerance"]["t_osc_band_s"];
+        let (lo, hi) = (band[0].as_f64().unwrap(), band[1].as_f64().unwrap());
+        let nominal = b.prediction.t_osc_s.or(b.prediction.delay_s).unwrap();
+        assert!(lo < nominal && nominal < hi, "{t}: {lo} {nominal} {hi}");
+        let s = json["tolerance"]["sensitivities"].as_array().unwrap();
+        assert!(s.len() >= 8, "{t}");
+        let mags: Vec<f64> = s
+            .iter()
+            .map(|x| x["d_ln_t_d_ln_x"].as_f64().unwrap().abs())
+            .collect();
+        assert!(mags.windows(2).all(|w| w[0] >= w[1]), "{t}: {mags:?}");
+        let text = format!("{lo:.2}-{hi:.2} s");
+        assert!(
+            b.sheet.labels.iter().any(|l| l.text.contains(&text)),
+            "{t}: no band {text} on the sheet"
+        );
+    }
+}
+
+#[test]
+fn sensitivities_a_user_can_check() {
+    let b = reference(&[]);
+    let s = |name: &str| {
+        b.tolerance
+            .sensitivities
+            .iter()
+            .find(|x| x.input == name)
+            .unwrap()
+            .d_ln_t_d_ln_x
+    };
+    // T is proportional to τ = C_th/λ at a fixed threshold ratio.
+    assert!((s("environment.c_th_ws_per_c") - 1.0).abs() < 1e-6);
+    // R and c_T enter only as their product.
+    let (r, ct) = (
+        s("actuator.resistance_ohm"),
+        s("actuator.thermal_force_n_per_c"),
+    );
+    assert!((r - ct).abs() < 1e-6 && r < -1.0, "{r} {ct}");
+    // The beam's precompression (0.28 mm of 40 mm) dominates.
+    assert_eq!(b.tolerance.sensitivities[0].input, "clamp span");
+}
+
+#[test]
+fn the_band_is_deterministic_for_a_seed() {
+    let a = reference(&[]).tolerance;
+    let b = reference(&[]).tolerance;
+    assert_eq!(a.t_osc_band_s, b.t_osc_band_s);
+    let c = reference(&["tolerance.seed=7"]).tolerance;
+    assert_ne!(a.t_osc_band_s, c.t_osc_band_s);
+    // Tighter folds: more samples run and the band narrows.
+    let tight = reference(&["tolerance.fold_deg=0.2"]).tolerance;
+    assert!(tight.running_fraction > a.running_fraction + 0.3);
+    let w = |x: &cutfold::model::tolerance::Analysis| {
+        let [lo, hi] = x.t_osc_band_s.unwrap();
+        hi - lo
+    };
+    assert!(w(&tight) < w(&a));
+    let e = cutfold::template::load(
+        &cutfold::template::Source::reference(),
+        &["tolerance.cut_mm=-1".to_string()],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("tolerance.cut_mm"), "{e}");
+}

@@ -56,6 +56,7 @@ pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
             "cut_length_mm": cut_mm,
         },
         "period": p,
+        "tolerance": built.tolerance,
         "model_inputs": built.inputs,
         "folded": built.folded_report,
         "fabrication": {

@@ -79,6 +79,66 @@ pub struct SnapFromGeometry {
     pub f_snap_n: f64,
 }
 
+/// Snap force scale E I h / S³ of a strip, N (I = b t³ / 12).
+fn eih_over_s3_n(g: &BeamGeometry) -> f64 {
+    let i = g.width_mm * g.thickness_mm.powi(3) / 12.0;
+    g.youngs_modulus_mpa * i * g.rise_mm() / g.span_mm.powi(3)
+}
+
+/// What ideal clamped-clamped beam theory predicts from the geometry alone,
+/// beside the calibrated values the model uses, with their ratios.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SnapPrediction {
+    /// Apex position −h from the arc length (cosine arch), mm.
+    pub w_rise_mm: f64,
+    /// Snap position of the inextensible asymmetric (mode 1 + 2) path, mm:
+    /// its force is largest at the apex, so it snaps there.
+    pub w_snap_mm: f64,
+    /// Snap force of the inextensible precompressed beam snapping through
+    /// its antisymmetric mode: (P2 − P1) π²/(2S) h = 203.7 E I h / S³, N.
+    pub f_snap_inextensible_n: f64,
+    /// Snap force with the antisymmetric mode held (Qiu, Lang & Slocum
+    /// 2004, J. MEMS 13(2)): 740 E I h / S³, N.
+    pub f_snap_mode2_held_n: f64,
+    /// Calibrated w_rise the model uses (before template overrides), mm.
+    pub calibrated_w_rise_mm: f64,
+    /// Calibrated w_snap, mm.
+    pub calibrated_w_snap_mm: f64,
+    /// Calibrated F_snap, N.
+    pub calibrated_f_snap_n: f64,
+    /// Predicted over calibrated w_rise.
+    pub w_rise_ratio: f64,
+    /// Inextensible prediction over calibrated F_snap.
+    pub f_snap_inextensible_ratio: f64,
+    /// Mode-2-held prediction over calibrated F_snap.
+    pub f_snap_mode2_held_ratio: f64,
+}
+
+/// Ideal-beam predictions for `g` next to the calibrated scaling.
+pub fn predict_snap(g: &BeamGeometry) -> SnapPrediction {
+    use std::f64::consts::PI;
+    let cal = snap_from_geometry(g);
+    let s = eih_over_s3_n(g);
+    // Clamped-clamped buckling loads: P1 = 4π² EI/S², P2 = 8.183π² EI/S²
+    // (the antisymmetric mode, tan(x) = x); the mode-1 arch stores
+    // ∫ w'² = π² h² / (2 S).
+    let f_inext = (8.183 - 4.0) * PI.powi(4) / 2.0 * s;
+    let f_held = 740.0 * s;
+    let ratio = |a: f64, b: f64| if b != 0.0 { a / b } else { f64::NAN };
+    SnapPrediction {
+        w_rise_mm: -g.rise_mm(),
+        w_snap_mm: -g.rise_mm(),
+        f_snap_inextensible_n: f_inext,
+        f_snap_mode2_held_n: f_held,
+        calibrated_w_rise_mm: cal.w_rise_mm,
+        calibrated_w_snap_mm: cal.w_snap_mm,
+        calibrated_f_snap_n: cal.f_snap_n,
+        w_rise_ratio: ratio(-g.rise_mm(), cal.w_rise_mm),
+        f_snap_inextensible_ratio: ratio(f_inext, cal.f_snap_n),
+        f_snap_mode2_held_ratio: ratio(f_held, cal.f_snap_n),
+    }
+}
+
 /// Scales the reference measurements to `g`.
 pub fn snap_from_geometry(g: &BeamGeometry) -> SnapFromGeometry {
     let r = BeamGeometry::REFERENCE;
@@ -126,6 +186,16 @@ mod tests {
         let len = sum * dy / 3.0;
         let dl_exact = len - s;
         assert!((dl_exact - g.precompression_mm()).abs() / g.precompression_mm() < 0.01);
+    }
+
+    #[test]
+    fn ideal_beam_theory_falls_short_of_the_measured_snap_force() {
+        let p = predict_snap(&BeamGeometry::REFERENCE);
+        assert!((p.f_snap_inextensible_n - 0.046).abs() < 0.001, "{p:?}");
+        assert!((p.f_snap_mode2_held_n - 0.167).abs() < 0.002, "{p:?}");
+        assert!((p.f_snap_inextensible_ratio - 0.110).abs() < 0.002);
+        assert!((p.f_snap_mode2_held_ratio - 0.398).abs() < 0.005);
+        assert!((p.w_rise_ratio - 1.005).abs() < 0.002, "{}", p.w_rise_ratio);
     }
 
     #[test]

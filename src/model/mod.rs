@@ -9,6 +9,7 @@ pub mod fit;
 pub mod limits;
 pub mod simulate;
 pub mod thermal;
+pub mod tolerance;
 
 use crate::template::Design;
 use beam::{snap_from_geometry, BeamGeometry};
@@ -85,6 +86,9 @@ pub struct Inputs {
     pub halves: [SnapHalf; 2],
     /// Beam geometry used.
     pub beam: BeamGeometry,
+    /// Snap characteristics predicted by ideal beam theory beside the
+    /// calibrated ones.
+    pub snap_prediction: beam::SnapPrediction,
     /// `eq2` or `leftover`.
     pub heat_model: String,
     /// Reset fraction f: a released actuator must cool below f·N before
@@ -240,6 +244,7 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
         reference_length_mm: a.reference_length_mm,
         halves,
         beam: derived.beam,
+        snap_prediction: beam::predict_snap(&derived.beam),
         heat_model: design.model.heat.clone(),
         cooling_fraction: design.model.cooling_fraction,
         supply: SupplyModel {

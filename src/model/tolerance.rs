@@ -1,0 +1,293 @@
+//! Tolerance and sensitivity: how far the period can move when the sheet,
+//! the folds and the actuator are only as good as their tolerances.
+//!
+//! A seeded Monte Carlo draws every declared tolerance (`[tolerance]` in the
+//! template) uniformly within ± its half-width, re-resolves the model inputs
+//! and evaluates the same model as `period` (fast path: no words, no
+//! window search). The 5th and 95th percentiles of the periods of the
+//! samples that still run give the 90 % band. The random stream is
+//! ChaCha8 (rand's portable, documented generator) seeded with
+//! `tolerance.seed`, so a seed gives the same band on every platform.
+//!
+//! Sensitivities are logarithmic derivatives d ln T / d ln x by central
+//! differences (±0.1 %), ranked by magnitude.
+
+use super::{predict_with, resolve, DerivedGeometry, Prediction};
+use crate::template::{Design, Tolerances};
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One input's logarithmic sensitivity.
+#[derive(Clone, Debug, Serialize)]
+pub struct Sensitivity {
+    /// The input, as a template key (or a derived length).
+    pub input: String,
+    /// d ln T / d ln x (dimensionless): 1 % more x gives this many % more
+    /// period.
+    pub d_ln_t_d_ln_x: f64,
+}
+
+/// Result of a tolerance analysis.
+#[derive(Clone, Debug, Serialize)]
+pub struct Analysis {
+    /// 5th and 95th percentile of the period (the delay for one switch),
+    /// s; `None` when fewer than 20 samples run.
+    pub t_osc_band_s: Option<[f64; 2]>,
+    /// Median period, s.
+    pub t_osc_median_s: Option<f64>,
+    /// Fraction of samples that still run (oscillate, or open).
+    pub running_fraction: f64,
+    /// Samples that do not run, by reason code.
+    pub not_running: BTreeMap<&'static str, u32>,
+    /// Number of samples.
+    pub samples: u32,
+    /// Seed of the random stream.
+    pub seed: u64,
+    /// Sensitivities, largest magnitude first.
+    pub sensitivities: Vec<Sensitivity>,
+}
+
+/// The period (or a single switch's delay) of a prediction, s.
+fn time_of(p: &Prediction) -> Option<f64> {
+    p.t_osc_s.or(p.delay_s)
+}
+
+/// Height of the beam clamp above the walls' base folds, mm: a wall folded
+/// δ past upright moves its clamp by this times sin δ.
+fn clamp_height_mm(design: &Design) -> f64 {
+    design
+        .parts
+        .values()
+        .find(|t| t.get("kind").and_then(|v| v.as_str()) == Some("beam-frame"))
+        .and_then(|t| t.get("wall_height_mm"))
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+        .unwrap_or(14.0)
+}
+
+/// The inputs the analysis varies, as offsets from the nominal design.
+#[derive(Clone, Copy, Debug, Default)]
+struct Offsets {
+    /// Added to the beam strip's flat length, mm.
+    flat_mm: f64,
+    /// Added to the clamp span, mm.
+    span_mm: f64,
+    /// Added to each actuator's length, mm.
+    actuator_mm: [f64; 2],
+    /// Relative changes of R, k, C_th, λ.
+    r: f64,
+    k: f64,
+    c_th: f64,
+    lambda: f64,
+}
+
+/// A design stripped to what the model reads, with C_th and λ pinned to
+/// their resolved values (so presets are not re-solved per sample).
+fn model_design(design: &Design, derived: &DerivedGeometry) -> Design {
+    let mut d = design.clone();
+    d.parts.clear();
+    d.joins.clear();
+    let inp = resolve(&d, derived);
+    let a = &inp.actuators[0];
+    let s = a.length_mm / inp.reference_length_mm;
+    d.environment.c_th_ws_per_c = Some(a.c_th_ws_per_c / s);
+    d.environment.lambda_w_per_c = Some(a.lambda_w_per_c / s);
+    d
+}
+
+fn evaluate(base: &Design, derived: &DerivedGeometry, o: &Offsets) -> Option<f64> {
+    let p = predict_at(base, derived, o);
+    time_of(&p)
+}
+
+fn predict_at(base: &Design, derived: &DerivedGeometry, o: &Offsets) -> Prediction {
+    let mut d = base.clone();
+    let mut g = *derived;
+    g.beam.flat_length_mm += o.flat_mm;
+    g.beam.span_mm += o.span_mm;
+    for k in 0..2 {
+        g.actuator_length_mm[k] += o.actuator_mm[k];
+    }
+    d.actuator.resistance_ohm *= 1.0 + o.r;
+    d.actuator.stiffness_n_per_mm *= 1.0 + o.k;
+    let env = &mut d.environment;
+    env.c_th_ws_per_c = env.c_th_ws_per_c.map(|v| v * (1.0 + o.c_th));
+    env.lambda_w_per_c = env.lambda_w_per_c.map(|v| v * (1.0 + o.lambda));
+    predict_with(&resolve(&d, &g), false)
+}
+
+/// Percentile `q` (0–1) of sorted values, linear between ranks.
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    let pos = q * (sorted.len() - 1) as f64;
+    let (lo, hi) = (pos.floor() as usize, pos.ceil() as usize);
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (pos - lo as f64)
+}
+
+/// Runs the Monte Carlo and the sensitivities for a built design.
+pub fn analyse(design: &Design, derived: &DerivedGeometry) -> Analysis {
+    let tol = &design.tolerance;
+    let base = model_design(design, derived);
+    let clamp = clamp_height_mm(design);
+    let mut rng = ChaCha8Rng::seed_from_u64(tol.seed);
+    let mut u = move |half: f64| half * (2.0 * rng.random::<f64>() - 1.0);
+    let mut times = Vec::with_capacity(tol.samples as usize);
+    let mut not_running = BTreeMap::new();
+    for _ in 0..tol.samples {
+        let fold = |d: f64| clamp * d.to_radians().sin();
+        let o = Offsets {
+            flat_mm: u(tol.cut_mm),
+            span_mm: u(tol.cut_mm) + fold(u(tol.fold_deg)) + fold(u(tol.fold_deg)),
+            actuator_mm: [u(tol.cut_mm), u(tol.cut_mm)],
+            r: u(tol.resistance_rel),
+            k: u(tol.stiffness_rel),
+            c_th: u(tol.c_th_rel),
+            lambda: u(tol.lambda_rel),
+        };
+        let p = predict_at(&base, derived, &o);
+        match (time_of(&p), p.limit) {
+            (Some(t), _) => times.push(t),
+            (None, r) => {
+                *not_running
+                    .entry(r.map_or("none", |r| r.code()))
+                    .or_insert(0) += 1
+            }
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    let band = (times.len() >= 20).then(|| [percentile(&times, 0.05), percentile(&times, 0.95)]);
+    Analysis {
+        t_osc_band_s: band,
+        t_osc_median_s: (!times.is_empty()).then(|| percentile(&times, 0.5)),
+        running_fraction: if tol.samples == 0 {
+            0.0
+        } else {
+            times.len() as f64 / tol.samples as f64
+        },
+        not_running,
+        samples: tol.samples,
+        seed: tol.seed,
+        sensitivities: sensitivities(&base, derived),
+    }
+}
+
+/// d ln T / d ln x of every varied input, largest first.
+fn sensitivities(base: &Design, derived: &DerivedGeometry) -> Vec<Sensitivity> {
+    const H: f64 = 1e-3;
+    let mut out = Vec::new();
+    let mut push = |name: &str, f: &dyn Fn(f64) -> Option<f64>| {
+        if let (Some(up), Some(dn)) = (f(H), f(-H)) {
+            let v = (up.ln() - dn.ln()) / ((1.0 + H).ln() - (1.0 - H).ln());
+            if v.is_finite() {
+                out.push(Sensitivity {
+                    input: name.to_string(),
+                    d_ln_t_d_ln_x: v,
+                });
+            }
+        }
+    };
+    let g = derived;
+    let at = |o: Offsets| evaluate(base, derived, &o);
+    push("beam flat length", &|h| {
+        at(Offsets {
+            flat_mm: g.beam.flat_length_mm * h,
+            ..Offsets::default()
+        })
+    });
+    push("clamp span", &|h| {
+        at(Offsets {
+            span_mm: g.beam.span_mm * h,
+            ..Offsets::default()
+        })
+    });
+    push("actuator length", &|h| {
+        at(Offsets {
+            actuator_mm: [g.actuator_length_mm[0] * h, g.actuator_length_mm[1] * h],
+            ..Offsets::default()
+        })
+    });
+    let rel = |f: fn(&mut Offsets, f64)| {
+        move |h: f64| {
+            let mut o = Offsets::default();
+            f(&mut o, h);
+            at(o)
+        }
+    };
+    push("actuator.resistance_ohm", &rel(|o, h| o.r = h));
+    push("actuator.stiffness_n_per_mm", &rel(|o, h| o.k = h));
+    push("environment.c_th_ws_per_c", &rel(|o, h| o.c_th = h));
+    push("environment.lambda_w_per_c", &rel(|o, h| o.lambda = h));
+    let scaled = |set: fn(&mut Design, f64)| {
+        move |h: f64| {
+            let mut d = base.clone();
+            set(&mut d, 1.0 + h);
+            time_of(&predict_with(&resolve(&d, derived), false))
+        }
+    };
+    push("supply.current_a", &scaled(|d, s| d.supply.current_a *= s));
+    push(
+        "actuator.thermal_force_n_per_c",
+        &scaled(|d, s| d.actuator.thermal_force_n_per_c *= s),
+    );
+    push(
+        "environment.cooling_ratio",
+        &scaled(|d, s| d.environment.cooling_ratio *= s),
+    );
+    out.sort_by(|a, b| {
+        b.d_ln_t_d_ln_x
+            .abs()
+            .total_cmp(&a.d_ln_t_d_ln_x.abs())
+            .then_with(|| a.input.cmp(&b.input))
+    });
+    out
+}
+
+/// The band for the sheet annotation, e.g. `90 % band 3.40-5.60 s`, with
+/// the share of samples that run when some do not.
+pub fn band_text(a: &Analysis) -> Option<String> {
+    a.t_osc_band_s.map(|[lo, hi]| {
+        let share = if a.running_fraction < 1.0 {
+            format!(" ({:.0} % of samples run)", a.running_fraction * 100.0)
+        } else {
+            String::new()
+        };
+        format!("90 % band {lo:.2}-{hi:.2} s{share}")
+    })
+}
+
+/// The analysis as text for people: band, share that runs, sensitivities.
+pub fn report_text(a: &Analysis) -> String {
+    let mut s = format!(
+        "{} samples (seed {}): {:.1} % run; ",
+        a.samples,
+        a.seed,
+        a.running_fraction * 100.0
+    );
+    match (a.t_osc_band_s, a.t_osc_median_s) {
+        (Some([lo, hi]), Some(m)) => {
+            s.push_str(&format!("median {m:.3} s, 90 % band {lo:.3}-{hi:.3} s\n"))
+        }
+        _ => s.push_str("too few run for a band\n"),
+    }
+    for (code, n) in &a.not_running {
+        s.push_str(&format!("  {n} samples do not run: {code}\n"));
+    }
+    s.push_str("sensitivities d ln T / d ln x, largest first:\n");
+    for x in &a.sensitivities {
+        s.push_str(&format!("  {:>9.3}  {}\n", x.d_ln_t_d_ln_x, x.input));
+    }
+    s
+}
+
+/// Checks the `[tolerance]` values; the error is (key, message).
+pub fn check(t: &Tolerances) -> Result<(), (String, String)> {
+    use crate::template::check_range;
+    check_range("tolerance.cut_mm", t.cut_mm, 0.0, 2.0, "mm")?;
+    check_range("tolerance.fold_deg", t.fold_deg, 0.0, 20.0, "°")?;
+    check_range("tolerance.resistance_rel", t.resistance_rel, 0.0, 0.5, "")?;
+    check_range("tolerance.stiffness_rel", t.stiffness_rel, 0.0, 0.5, "")?;
+    check_range("tolerance.c_th_rel", t.c_th_rel, 0.0, 0.5, "")?;
+    check_range("tolerance.lambda_rel", t.lambda_rel, 0.0, 0.5, "")?;
+    check_range("tolerance.samples", t.samples as f64, 0.0, 1_000_000.0, "")?;
+    Ok(())
+}
