@@ -349,7 +349,6 @@ fn annotate(
     switches: u32,
     band: Option<String>,
 ) {
-    let band = band.map_or(String::new(), |b| format!(", {b}"));
     let bb = sheet.bounding_box();
     let h = 3.0;
     let mut lines = vec![format!(
@@ -361,7 +360,7 @@ fn annotate(
     )];
     match p.delay_s.or(p.t_osc_s) {
         Some(t) if switches == 1 => lines.push(format!(
-            "predicted delay {:.3} s{band} at {:.3} A ({} model, {}); opens above {} A",
+            "predicted delay {:.3} s at {:.3} A ({} model, {}); opens above {} A",
             t,
             p.current_a,
             p.model,
@@ -369,7 +368,7 @@ fn annotate(
             amps(p.i_min_a)
         )),
         Some(t) => lines.push(format!(
-            "predicted period {:.3} s{band} at {:.3} A ({} model, {}); oscillates above {} A",
+            "predicted period {:.3} s at {:.3} A ({} model, {}); oscillates above {} A",
             t,
             p.current_a,
             p.model,
@@ -384,6 +383,10 @@ fn annotate(
             ));
             lines.extend(p.reasons.iter().cloned());
         }
+    }
+    // The band on its own line, so the prediction line keeps its width.
+    if let (Some(b), Some(_)) = (band, p.delay_s.or(p.t_osc_s)) {
+        lines.insert(2, b);
     }
     for (k, text) in lines.into_iter().enumerate() {
         sheet.labels.push(Label {

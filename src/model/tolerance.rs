@@ -242,7 +242,8 @@ fn sensitivities(base: &Design, derived: &DerivedGeometry) -> Vec<Sensitivity> {
     out
 }
 
-/// The band for the sheet annotation, e.g. `90 % band 3.40-5.60 s`, with
+/// The band for the sheet annotation, e.g. `tolerances: 90 % band
+/// 3.40-5.60 s`, with
 /// the share of samples that run when some do not.
 pub fn band_text(a: &Analysis) -> Option<String> {
     a.t_osc_band_s.map(|[lo, hi]| {
@@ -251,7 +252,7 @@ pub fn band_text(a: &Analysis) -> Option<String> {
         } else {
             String::new()
         };
-        format!("90 % band {lo:.2}-{hi:.2} s{share}")
+        format!("tolerances: 90 % band {lo:.2}-{hi:.2} s{share}")
     })
 }
 
