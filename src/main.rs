@@ -567,6 +567,7 @@ fn run_period(args: &PeriodArgs) -> Result<ExitCode, Fail> {
         let out = serde_json::json!({
             "design": r["design"],
             "period": r["period"],
+            "tolerance": r["tolerance"],
             "model_inputs": r["model_inputs"],
             "folded": r["folded"],
         });

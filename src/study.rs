@@ -169,6 +169,9 @@ impl Study {
             }
             other => other,
         })?;
+        // A study needs the prediction only: skip the tolerance Monte Carlo.
+        let mut d = d;
+        d.tolerance.samples = 0;
         let b = build(&d)?;
         Ok(if full {
             b.prediction

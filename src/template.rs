@@ -192,7 +192,8 @@ impl Default for Environment {
             c_th_ws_per_c: None,
             lambda_w_per_c: None,
             cooling_time_constant_s: None,
-            cooling_ratio: crate::model::paper::COOLING_RATIO,
+            // model::paper::COOLING_RATIO (tested equal).
+            cooling_ratio: 3.0,
         }
     }
 }
@@ -271,7 +272,8 @@ impl Default for ModelOptions {
     fn default() -> Self {
         ModelOptions {
             heat: "leftover".into(),
-            cooling_fraction: crate::model::paper::RESET_FRACTION,
+            // model::paper::RESET_FRACTION (tested equal).
+            cooling_fraction: 0.0278,
             snap_duration_s: 0.0,
         }
     }
@@ -831,7 +833,18 @@ pub fn check(d: &Design) -> Result<(), (String, String)> {
         10.0,
         "s",
     )?;
-    crate::model::tolerance::check(&d.tolerance)?;
+    let t = &d.tolerance;
+    check_range("tolerance.cut_mm", t.cut_mm, 0.0, 2.0, "mm")?;
+    check_range("tolerance.fold_deg", t.fold_deg, 0.0, 20.0, "°")?;
+    for (k, v) in [
+        ("resistance_rel", t.resistance_rel),
+        ("stiffness_rel", t.stiffness_rel),
+        ("c_th_rel", t.c_th_rel),
+        ("lambda_rel", t.lambda_rel),
+    ] {
+        check_range(&format!("tolerance.{k}"), v, 0.0, 0.5, "")?;
+    }
+    check_range("tolerance.samples", t.samples as f64, 0.0, 1e6, "")?;
     for (name, part) in &d.parts {
         if !part.contains_key("kind") {
             return Err((

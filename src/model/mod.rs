@@ -494,11 +494,11 @@ fn reason_words(inp: &Inputs, v: &limits::Verdict, stall: Option<&Stall>) -> Vec
                 .map_or("stall".to_string(), |v| format!("stall above {v:.3} A"));
             match (v.steady_halves_s, stall) {
                 (Some(_), Some(s)) => out.push(format!(
-                    "at {:.3} A the released actuator still pulls {:.4} N when the other snaps, above the {:.4} N at which its contact closes again: both contacts close, the current splits, the two pulls balance and the beam stops midway ({above})",
+                    "at {:.3} A the released actuator still pulls {:.4} N as the other snaps (its contact re-closes above {:.4} N): both contacts close, the current splits and the beam stops midway ({above})",
                     inp.current_a, s.leftover_force_n, s.reset_force_n
                 )),
                 _ => out.push(format!(
-                    "at {:.3} A the released actuator does not cool before the other one snaps (no steady state): heat accumulates until both stay taut and the beam stops midway ({above})",
+                    "at {:.3} A the released actuator never cools before the other snaps: heat accumulates, both contacts stay closed and the beam stops midway ({above})",
                     inp.current_a
                 )),
             }

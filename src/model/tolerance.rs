@@ -13,7 +13,7 @@
 //! differences (±0.1 %), ranked by magnitude.
 
 use super::{predict_with, resolve, DerivedGeometry, Prediction};
-use crate::template::{Design, Tolerances};
+use crate::template::Design;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
 use serde::Serialize;
@@ -280,15 +280,22 @@ pub fn report_text(a: &Analysis) -> String {
     s
 }
 
-/// Checks the `[tolerance]` values; the error is (key, message).
-pub fn check(t: &Tolerances) -> Result<(), (String, String)> {
-    use crate::template::check_range;
-    check_range("tolerance.cut_mm", t.cut_mm, 0.0, 2.0, "mm")?;
-    check_range("tolerance.fold_deg", t.fold_deg, 0.0, 20.0, "°")?;
-    check_range("tolerance.resistance_rel", t.resistance_rel, 0.0, 0.5, "")?;
-    check_range("tolerance.stiffness_rel", t.stiffness_rel, 0.0, 0.5, "")?;
-    check_range("tolerance.c_th_rel", t.c_th_rel, 0.0, 0.5, "")?;
-    check_range("tolerance.lambda_rel", t.lambda_rel, 0.0, 0.5, "")?;
-    check_range("tolerance.samples", t.samples as f64, 0.0, 1_000_000.0, "")?;
-    Ok(())
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn template_defaults_are_the_model_constants() {
+        let d = crate::template::Design::reference();
+        assert_eq!(
+            d.environment.cooling_ratio,
+            super::super::paper::COOLING_RATIO
+        );
+        assert_eq!(
+            d.model.cooling_fraction,
+            super::super::paper::RESET_FRACTION
+        );
+        let m = crate::template::ModelOptions::default();
+        assert_eq!(m.cooling_fraction, super::super::paper::RESET_FRACTION);
+        let e = crate::template::Environment::default();
+        assert_eq!(e.cooling_ratio, super::super::paper::COOLING_RATIO);
+    }
 }
