@@ -231,3 +231,25 @@ fn the_band_is_deterministic_for_a_seed() {
     .to_string();
     assert!(e.contains("tolerance.cut_mm"), "{e}");
 }
+
+#[test]
+fn sweep_and_solve_use_the_same_limits() {
+    use cutfold::study::{sweep, Study, Vary};
+    use cutfold::template::Source;
+    let st = Study::new(Source::reference(), Vec::new(), Vec::new()).unwrap();
+    let vary = [Vary::parse("supply.current_a=0.50:0.80:0.01").unwrap()];
+    let rows = sweep(&st, &vary, &|_| {}).unwrap();
+    assert_eq!(rows.len(), 31);
+    for r in &rows {
+        let i = r.values[0];
+        let p = reference(&[&format!("supply.current_a={i}")]).prediction;
+        assert_eq!(r.limit, p.limit.map(Reason::code), "{i} A");
+        assert_eq!(r.t_osc_s, p.t_osc_s, "{i} A");
+    }
+    // No current past the stall reaches a period shorter than the window's.
+    let sol = st.solve("supply.current_a", 3.0, 0.55, 0.80, 400).unwrap();
+    assert!(sol.values.is_empty(), "{:?}", sol.values);
+    let sol = st.solve("supply.current_a", 4.0, 0.55, 0.80, 400).unwrap();
+    assert_eq!(sol.values.len(), 1);
+    assert!(sol.values[0] > 0.6 && sol.values[0] < 0.643, "{:?}", sol.values);
+}
