@@ -102,6 +102,12 @@ fn build_with_set_and_period_json() {
         "{text}"
     );
     assert!(text.contains("constants used"), "{text}");
+    assert!(
+        text.contains(
+            "F_snap 0.046 N (inextensible) to 0.168 N (mode 2 held) vs calibrated 0.420 N"
+        ),
+        "{text}"
+    );
     assert!(text.contains("C_th = 0.02990"), "{text}");
 }
 

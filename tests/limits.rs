@@ -96,6 +96,9 @@ fn alpha_zero_gives_eq2_exactly() {
     assert!((t - eq2).abs() < 1e-9, "{t} vs {eq2}");
     let i_min = (a.lambda_w_per_c * n / (a.c_t_n_per_c * a.r_ohm)).sqrt();
     assert!((b.prediction.i_min_a.unwrap() - i_min).abs() < 1e-12);
+    // With the default heat model the report's Eq. 2 period is the same.
+    let d = reference(&["actuator.alpha_per_c=0"]).prediction;
+    assert!((d.t_osc_eq2_s.unwrap() - eq2).abs() < 1e-9);
     // A resistance that rises with temperature heats faster.
     let hot = reference(&["actuator.alpha_per_c=0.002", "model.heat=eq2"]);
     assert!(hot.prediction.t_osc_s.unwrap() < t - 0.05);
@@ -251,5 +254,9 @@ fn sweep_and_solve_use_the_same_limits() {
     assert!(sol.values.is_empty(), "{:?}", sol.values);
     let sol = st.solve("supply.current_a", 4.0, 0.55, 0.80, 400).unwrap();
     assert_eq!(sol.values.len(), 1);
-    assert!(sol.values[0] > 0.6 && sol.values[0] < 0.643, "{:?}", sol.values);
+    assert!(
+        sol.values[0] > 0.6 && sol.values[0] < 0.643,
+        "{:?}",
+        sol.values
+    );
 }
