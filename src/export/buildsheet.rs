@@ -82,12 +82,19 @@ pub fn to_string(built: &Built) -> String {
             "- half-periods: {a:.3} s (switch 1 pulling), {b:.3} s (switch 2)"
         );
     }
-    let _ = writeln!(
-        o,
-        "- current window: {} A to {} A",
-        amps(p.i_min_a),
-        amps(p.window_a.and_then(|w| w.1))
-    );
+    if let Some(b) = crate::model::tolerance::band_text(&built.tolerance) {
+        let _ = writeln!(o, "- {b}");
+    }
+    if built.inputs.switches == 1 {
+        let _ = writeln!(o, "- opens above {} A", amps(p.i_min_a));
+    } else {
+        let _ = writeln!(
+            o,
+            "- current window: {} A to {} A",
+            amps(p.i_min_a),
+            amps(p.window_a.and_then(|w| w.1))
+        );
+    }
     for w in &p.warnings {
         let _ = writeln!(o, "- note: {w}");
     }
