@@ -616,12 +616,14 @@ fn constants_text(built: &Built) -> String {
     ));
     if let Some(st) = &p.stall {
         s.push_str(&format!(
-            "  reset margin: {:.4} N (reset force {:.4} N - leftover {:.4} N); stalls above {}\n",
+            "  reset margin: {:.4} N (reset force {:.4} N, calibrated - leftover {:.4} N); stalls above {}; zero-slack geometry: slack {:.3} mm, reset force {:.3} N\n",
             st.margin_n,
             st.reset_force_n,
             st.leftover_force_n,
             st.i_stall_a
-                .map_or("20 A or more".to_string(), |v| format!("{v:.4} A"))
+                .map_or("20 A or more".to_string(), |v| format!("{v:.4} A")),
+            st.geometric_slack_mm,
+            st.geometric_reset_force_n
         ));
     }
     for (k, w) in p.power_w.iter().enumerate() {

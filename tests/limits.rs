@@ -50,6 +50,11 @@ fn the_window_is_the_papers() {
     assert!((lo - 0.54).abs() <= 0.01, "{lo}");
     assert!((hi - 0.63).abs() <= 0.02, "{hi}");
     assert!((hi - 0.643).abs() < 1e-3, "{hi}");
+    // Zero-slack geometry alone would never re-close a contact: the slack
+    // h + |w_snap| = 3.01 mm needs 0.843 N of leftover force, more than N.
+    let st = b.prediction.stall.as_ref().unwrap();
+    assert!((st.geometric_slack_mm - 3.01).abs() < 1e-9);
+    assert!(st.geometric_reset_force_n > b.inputs.halves[0].n_n);
     // The reset fraction is calibrated on the constants fitted to the two
     // measured periods: they stall at 0.635 A.
     let fitted = reference(&[

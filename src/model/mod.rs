@@ -271,6 +271,13 @@ pub struct Stall {
     pub margin_n: f64,
     /// Current above which the beam stalls, A (`None`: not below 20 A).
     pub i_stall_a: Option<f64>,
+    /// Slack of the released actuator at the other's snap from the beam
+    /// geometry alone (zero slack at its rest state), mm.
+    pub geometric_slack_mm: f64,
+    /// The reset force that slack would give, |k| × slack, N: above N, so
+    /// ideal rigid contacts would never re-close (`reset_force_n` is
+    /// calibrated, see docs/model.md).
+    pub geometric_reset_force_n: f64,
 }
 
 /// Joule power of one actuator while its contact is closed, W.
@@ -383,12 +390,22 @@ pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     } else {
         None
     };
+    // Released actuator o at the snap of half k, in o's own frame: it sits
+    // at −w_snap_k and was slack-free at its own w_rise.
+    let [h1, h2] = &inp.halves;
+    let slack = (-h1.w_snap_mm - h2.w_rise_mm).min(-h2.w_snap_mm - h1.w_rise_mm);
+    let k_abs = inp.actuators[0]
+        .k_n_per_mm
+        .abs()
+        .min(inp.actuators[1].k_n_per_mm.abs());
     let stall = match (v.leftover_force_n, v.reset_margin_n) {
         (Some(l), Some(m)) => Some(Stall {
             leftover_force_n: l,
             reset_force_n: l + m,
             margin_n: m,
             i_stall_a: window.and_then(|w| w.1),
+            geometric_slack_mm: slack,
+            geometric_reset_force_n: k_abs * slack,
         }),
         _ => None,
     };
