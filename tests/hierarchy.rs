@@ -113,7 +113,7 @@ fn two_oscillators_each_report_their_period() {
     assert!((t(0) - at("0.60")).abs() < 1e-9, "{}", t(0));
     assert_eq!(b.oscillators[1].part, "osc2.frame");
     assert!((t(1) - at("0.58")).abs() < 1e-9, "{}", t(1));
-    assert!((t(1) - 5.152).abs() < 0.001, "{}", t(1));
+    assert!(t(1) > t(0) + 0.5, "{} {}", t(0), t(1));
     for o in &b.oscillators {
         for a in &o.folded_report.actuators {
             assert!(

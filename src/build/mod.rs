@@ -6,7 +6,7 @@
 //! let design = cutfold::input::load(&src, &[]).unwrap();
 //! let built = cutfold::build::build(&design).unwrap();
 //! let t = built.prediction.t_osc_s.unwrap();
-//! assert!((t - 4.255).abs() < 0.01);
+//! assert!((t - 4.240).abs() < 0.001); // leftover heat; Eq. 2 gives 4.255 s
 //! ```
 
 mod clamp;
@@ -70,6 +70,8 @@ pub struct Built {
     pub inputs: Inputs,
     /// Model output.
     pub prediction: Prediction,
+    /// Period band and sensitivities from the declared tolerances.
+    pub tolerance: model::tolerance::Analysis,
     /// Every oscillator of a design made of several (the first is the one
     /// `inputs` and `prediction` describe); empty for a single one.
     pub oscillators: Vec<Oscillator>,
@@ -107,6 +109,8 @@ pub struct Oscillator {
     pub inputs: Inputs,
     /// Its prediction.
     pub prediction: Prediction,
+    /// Its period band and sensitivities.
+    pub tolerance: model::tolerance::Analysis,
 }
 
 /// Builds the sheet and its prediction.
@@ -326,6 +330,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         };
         let inputs = model::resolve(sections, &derived);
         let prediction = model::predict(&inputs);
+        let tolerance = model::tolerance::analyse(sections, &derived);
         oscillators.push(Oscillator {
             part: name.clone(),
             prefix: design.prefix_of(name).to_string(),
@@ -339,6 +344,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             },
             inputs,
             prediction,
+            tolerance,
         });
     }
     let first = oscillators[0].clone();
@@ -354,6 +360,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         folded,
         inputs: first.inputs,
         prediction: first.prediction,
+        tolerance: first.tolerance,
         oscillators: if oscillators.len() > 1 {
             oscillators
         } else {
@@ -382,6 +389,13 @@ fn annotate(sheet: &mut Sheet, design: &Design, oscillators: &[Oscillator]) {
             } else {
                 line.to_string()
             });
+            // The band on its own line, so the prediction line keeps its
+            // width.
+            if k == 0 && o.prediction.delay_s.or(o.prediction.t_osc_s).is_some() {
+                if let Some(b) = model::tolerance::band_text(&o.tolerance) {
+                    lines.push(b);
+                }
+            }
         }
     }
     for (k, text) in lines.into_iter().enumerate() {

@@ -24,7 +24,8 @@ fn the_reference_folds_to_its_clamp_span_and_actuator_lengths() {
     }
     assert!((b.folded_report.precompression_mm - 0.28).abs() < 1e-9);
     assert_eq!(b.inputs.switches, 2);
-    assert!((b.prediction.t_osc_s.unwrap() - 4.255).abs() < 0.001);
+    assert!((b.prediction.t_osc_s.unwrap() - 4.240).abs() < 0.001);
+    assert!((b.prediction.t_osc_eq2_s.unwrap() - 4.255).abs() < 0.001);
     // Two tie holes per actuator end site, shared at the beam centre.
     let ties = b.sheet.holes.iter().filter(|h| h.name == "tie").count();
     assert_eq!(ties, 3);
@@ -33,7 +34,7 @@ fn the_reference_folds_to_its_clamp_span_and_actuator_lengths() {
         .sheet
         .labels
         .iter()
-        .any(|l| l.text.starts_with("predicted period 4.255 s")));
+        .any(|l| l.text.starts_with("predicted period 4.240 s")));
 }
 
 #[test]

@@ -61,6 +61,11 @@ pub enum Command {
     ///
     /// Example: cutfold simulate templates/oscillator.toml --duration 60 -o out/
     Simulate(SimulateArgs),
+    /// Period band (seeded Monte Carlo over the template's [tolerance]) and
+    /// ranked sensitivities d ln T / d ln x.
+    ///
+    /// Example: cutfold tolerance templates/oscillator.toml --set tolerance.cut_mm=0.1 --json
+    Tolerance(PeriodArgs),
     /// Design-rule check: open or self-crossing contours, overlaps, folds
     /// that cross holes or end inside the sheet, features narrower than the
     /// profile's minimum, holes too small for the kerf, stock size. Exits

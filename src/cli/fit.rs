@@ -21,11 +21,10 @@ pub fn run(args: &FitArgs) -> Result<u8, Fail> {
         &format!("{stem}.constants.toml"),
         fit::fragment(&f).as_bytes(),
     )?;
-    let fitted = fit::apply(&built.inputs, &f);
     write(
         &args.output,
         &format!("{stem}.fit.svg"),
-        cutfold::plot::fit_svg(&points, &|i| fit::curve(&fitted, i)).as_bytes(),
+        cutfold::plot::fit_svg(&points, &|i| fit::curve(&built.inputs, &f, i)).as_bytes(),
     )?;
     if args.json {
         print_json(serde_json::to_value(&f).unwrap_or_default());

@@ -11,6 +11,7 @@ mod period;
 mod simulate;
 mod solve;
 mod sweep;
+mod tolerance;
 
 use args::{Command, DesignArgs, FabArgs};
 use cutfold::build::Built;
@@ -187,6 +188,7 @@ pub fn run(command: Option<Command>) -> ExitCode {
         Some(Command::Sweep(a)) => sweep::run(&a),
         Some(Command::Solve(a)) => solve::run(&a),
         Some(Command::Simulate(a)) => simulate::run(&a),
+        Some(Command::Tolerance(a)) => tolerance::run(&a),
         Some(Command::Check(a)) => check::run(&a),
         Some(Command::Panel(a)) => panel::run(&a),
     };

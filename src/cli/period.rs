@@ -13,6 +13,7 @@ pub fn run(args: &PeriodArgs) -> Result<u8, Fail> {
         print_json(serde_json::json!({
             "design": r["design"],
             "period": r["period"],
+            "tolerance": r["tolerance"],
             "model_inputs": r["model_inputs"],
             "folded": r["folded"],
         }));
@@ -24,5 +25,5 @@ pub fn run(args: &PeriodArgs) -> Result<u8, Fail> {
         );
         print!("{}", text::constants(&built.inputs, p));
     }
-    Ok(verdict(p.oscillates))
+    Ok(verdict(p.works()))
 }

@@ -54,16 +54,21 @@ pub fn run(args: &SimulateArgs) -> Result<u8, Fail> {
         (Some(s), Some(c)) => Some((s - c) / c),
         _ => None,
     };
+    let reason = sim.reason.map(cutfold::model::Reason::code);
     if args.json {
         print_json(serde_json::json!({
             "design": built.design.design.name,
             "current_a": built.inputs.current_a,
+            "oscillates": sim.oscillates,
+            "limit": reason,
             "steady_period_s": sim.steady_period_s,
             "closed_form_period_s": closed,
             "relative_difference": rel,
             "eq2_period_s": built.prediction.t_osc_eq2_s,
+            "first_snap_s": sim.first_snap_s,
             "first_period_s": sim.first_period_s,
             "transient_s": sim.transient_s,
+            "stalled_at_s": sim.stalled_at_s,
             "snaps": sim.snaps.len(),
             "periods_s": sim.periods_s,
             "dt_s": sim.dt_s,
@@ -71,6 +76,9 @@ pub fn run(args: &SimulateArgs) -> Result<u8, Fail> {
     } else {
         let s = |v: Option<f64>| v.map_or("none".to_string(), |t| format!("{t:.4} s"));
         println!("{} snaps in {} s", sim.snaps.len(), args.duration);
+        if let Some(r) = reason {
+            println!("  does not oscillate: {r}");
+        }
         println!("  steady period (simulated): {}", s(sim.steady_period_s));
         println!("  closed form, leftover heat: {}", s(closed));
         println!(
@@ -78,10 +86,16 @@ pub fn run(args: &SimulateArgs) -> Result<u8, Fail> {
             s(built.prediction.t_osc_eq2_s)
         );
         println!(
-            "  first period {}; settled after {}",
+            "  first snap {}; first period {}; settled after {}",
+            s(sim.first_snap_s),
             s(sim.first_period_s),
             s(sim.transient_s)
         );
+        if let Some(t) = sim.stalled_at_s {
+            println!("  both contacts closed at {t:.4} s: stall");
+        }
     }
-    Ok(verdict(sim.steady_period_s.is_some()))
+    // A single switch works when it opens.
+    let single_opened = built.inputs.switches == 1 && !sim.snaps.is_empty();
+    Ok(verdict(sim.oscillates || single_opened))
 }

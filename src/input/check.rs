@@ -98,6 +98,25 @@ pub fn check(d: &Design) -> Result<(), Invalid> {
         "MPa",
     )?;
     check_range("supply.current_a", d.supply.current_a, 0.0, 20.0, "A")?;
+    if let Some(v) = d.supply.voltage_v {
+        check_range("supply.voltage_v", v, 1e-3, 1000.0, "V")?;
+    }
+    check_range("supply.internal_ohm", d.supply.internal_ohm, 0.0, 1e4, "Ω")?;
+    check_range("supply.contact_ohm", d.supply.contact_ohm, 0.0, 1e4, "Ω")?;
+    check_range(
+        "actuator.alpha_per_c",
+        d.actuator.alpha_per_c,
+        -5e-3,
+        5e-2,
+        "1/°C",
+    )?;
+    check_range(
+        "environment.cooling_ratio",
+        d.environment.cooling_ratio,
+        0.01,
+        1e3,
+        "",
+    )?;
     check_range(
         "actuator.length_mm",
         d.actuator.length_mm,
@@ -190,6 +209,18 @@ pub fn check(d: &Design) -> Result<(), Invalid> {
         10.0,
         "s",
     )?;
+    let t = &d.tolerance;
+    check_range("tolerance.cut_mm", t.cut_mm, 0.0, 2.0, "mm")?;
+    check_range("tolerance.fold_deg", t.fold_deg, 0.0, 20.0, "°")?;
+    for (k, v) in [
+        ("resistance_rel", t.resistance_rel),
+        ("stiffness_rel", t.stiffness_rel),
+        ("c_th_rel", t.c_th_rel),
+        ("lambda_rel", t.lambda_rel),
+    ] {
+        check_range(&format!("tolerance.{k}"), v, 0.0, 0.5, "")?;
+    }
+    check_range("tolerance.samples", t.samples as f64, 0.0, 1e5, "")?;
     for (name, part) in &d.parts {
         if !part.contains_key("kind") {
             return Err(Invalid::new(

@@ -11,7 +11,8 @@
 //! includes itself, directly or not, is refused with the chain.
 //!
 //! The included design's design-level sections (`design`, `material`,
-//! `supply`, `environment`, `actuator`, `beam`, `model`, `params`) are the
+//! `supply`, `environment`, `actuator`, `beam`, `model`, `tolerance`,
+//! `params`) are the
 //! defaults of the including one: for each include, its own sections, then
 //! the including template's, then the include's `set`. The first include
 //! (in name order) gives the whole design's sections; each include's
@@ -57,6 +58,7 @@ pub const SECTIONS: &[&str] = &[
     "actuator",
     "beam",
     "model",
+    "tolerance",
     "params",
 ];
 

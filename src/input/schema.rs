@@ -28,6 +28,9 @@ pub struct Design {
     /// Period model options.
     #[serde(default)]
     pub model: ModelOptions,
+    /// Declared tolerances for the period band.
+    #[serde(default)]
+    pub tolerance: Tolerances,
     /// Parts by instance name; each table has a `kind` and that component's
     /// parameters.
     #[serde(default)]
@@ -138,17 +141,29 @@ impl Default for Material {
     }
 }
 
-/// Constant-current supply.
+/// Power supply: a current source (default) or, with `voltage_v`, a
+/// voltage source with an internal resistance (a battery).
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Supply {
-    /// Supply current, A.
+    /// Supply current of the current source, A.
     pub current_a: f64,
+    /// Voltage of a voltage source, V (absent: current source).
+    pub voltage_v: Option<f64>,
+    /// Internal resistance of the voltage source, Ω.
+    pub internal_ohm: f64,
+    /// Resistance of one closed contact, Ω.
+    pub contact_ohm: f64,
 }
 
 impl Default for Supply {
     fn default() -> Self {
-        Supply { current_a: 0.60 }
+        Supply {
+            current_a: 0.60,
+            voltage_v: None,
+            internal_ohm: 0.0,
+            contact_ohm: 0.0,
+        }
     }
 }
 
@@ -220,8 +235,11 @@ pub struct Environment {
     pub c_th_ws_per_c: Option<f64>,
     /// Heat loss coefficient λ at the reference actuator length, W/°C.
     pub lambda_w_per_c: Option<f64>,
-    /// Cooling time constant of a released actuator, s (default: C_th/λ).
+    /// Cooling time constant of a released actuator, s (default:
+    /// C_th/λ divided by `cooling_ratio`).
     pub cooling_time_constant_s: Option<f64>,
+    /// Cooling ratio r = τ/τ_c of a released actuator (dimensionless).
+    pub cooling_ratio: f64,
 }
 
 impl Default for Environment {
@@ -231,6 +249,8 @@ impl Default for Environment {
             c_th_ws_per_c: None,
             lambda_w_per_c: None,
             cooling_time_constant_s: None,
+            // model::paper::COOLING_RATIO (tested equal).
+            cooling_ratio: 3.0,
         }
     }
 }
@@ -254,6 +274,9 @@ pub struct Actuator {
     pub stiffness_n_per_mm: f64,
     /// Thermal force coefficient c_T, N/°C.
     pub thermal_force_n_per_c: f64,
+    /// Temperature coefficient α of the resistance, 1/°C
+    /// (R = R0 (1 + α ΔT); 0: constant R, the paper's model).
+    pub alpha_per_c: f64,
 }
 
 impl Default for Actuator {
@@ -265,6 +288,7 @@ impl Default for Actuator {
             resistance_ohm: 3.8,
             stiffness_n_per_mm: -0.28,
             thermal_force_n_per_c: 1.6e-2,
+            alpha_per_c: 0.0,
         }
     }
 }
@@ -292,8 +316,9 @@ pub struct BeamMeasured {
 pub struct ModelOptions {
     /// How the heat an actuator keeps between pulls is treated.
     pub heat: HeatModel,
-    /// Fraction of the threshold force below which a released actuator
-    /// counts as cooled (defines T_cool).
+    /// Reset fraction f: a released actuator's contact closes again (the
+    /// beam stalls) when its leftover force is f·N or more as the other
+    /// snaps; defines T_cool.
     pub cooling_fraction: f64,
     /// Duration of one snap, s, added twice per period.
     pub snap_duration_s: f64,
@@ -302,9 +327,48 @@ pub struct ModelOptions {
 impl Default for ModelOptions {
     fn default() -> Self {
         ModelOptions {
-            heat: HeatModel::Eq2,
-            cooling_fraction: 0.25,
+            heat: HeatModel::Leftover,
+            // model::paper::RESET_FRACTION (tested equal).
+            cooling_fraction: 0.0278,
             snap_duration_s: 0.0,
+        }
+    }
+}
+
+/// Declared tolerances (± half-widths, drawn uniformly) for the period
+/// band; see `docs/model.md`.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct Tolerances {
+    /// Cut position, mm (0.05 laser; use 0.1 for a blade cutter).
+    pub cut_mm: f64,
+    /// Fold angle of each frame wall, degrees.
+    pub fold_deg: f64,
+    /// Actuator resistance, relative.
+    pub resistance_rel: f64,
+    /// Actuator spring constant, relative.
+    pub stiffness_rel: f64,
+    /// Heat capacity C_th, relative.
+    pub c_th_rel: f64,
+    /// Heat loss coefficient λ, relative.
+    pub lambda_rel: f64,
+    /// Monte Carlo samples.
+    pub samples: u32,
+    /// Seed of the random stream.
+    pub seed: u64,
+}
+
+impl Default for Tolerances {
+    fn default() -> Self {
+        Tolerances {
+            cut_mm: 0.05,
+            fold_deg: 2.0,
+            resistance_rel: 0.05,
+            stiffness_rel: 0.10,
+            c_th_rel: 0.04,
+            lambda_rel: 0.025,
+            samples: 1000,
+            seed: 1,
         }
     }
 }

@@ -13,11 +13,11 @@ use std::fmt::Write;
 /// let d = cutfold::input::Design::reference();
 /// let b = cutfold::build::build(&d).unwrap();
 /// let s = cutfold::model::text::headline(&b.inputs, &b.prediction);
-/// assert!(s.starts_with("predicted period 4.255 s at 0.600 A"));
+/// assert!(s.starts_with("predicted period 4.240 s at 0.600 A (leftover model"));
 /// ```
 #[must_use]
 pub fn headline(inputs: &Inputs, p: &Prediction) -> String {
-    match p.t_osc_s {
+    match p.delay_s.or(p.t_osc_s) {
         Some(t) if inputs.switches == 1 => format!(
             "predicted delay {:.3} s at {:.3} A ({} model, {}); opens above {} A",
             t,
@@ -47,7 +47,7 @@ pub fn headline(inputs: &Inputs, p: &Prediction) -> String {
 #[must_use]
 pub fn verdict(inputs: &Inputs, p: &Prediction, indent: &str) -> String {
     let mut s = headline(inputs, p);
-    if p.t_osc_s.is_none() {
+    if p.delay_s.or(p.t_osc_s).is_none() {
         for r in &p.reasons {
             let _ = write!(s, "\n{indent}{r}");
         }
@@ -56,8 +56,8 @@ pub fn verdict(inputs: &Inputs, p: &Prediction, indent: &str) -> String {
 }
 
 /// The constants table `cutfold period` prints: half-periods, both heat
-/// models, T_cool, the stall margin, notes, and every constant with where
-/// it came from.
+/// models, T_cool, the reset margin, power, notes, and every constant with
+/// where it came from, and the snap predicted from geometry.
 #[must_use]
 pub fn constants(i: &Inputs, p: &Prediction) -> String {
     let mut s = String::new();
@@ -73,23 +73,31 @@ pub fn constants(i: &Inputs, p: &Prediction) -> String {
     );
     let _ = writeln!(
         s,
-        "  T_cool (to {:.0} % of threshold): {:.3} s{}",
+        "  T_cool (to the reset force, {:.1} % of N): {:.3} s",
         i.cooling_fraction * 100.0,
-        p.t_cool_s,
-        if p.cooling_ok {
-            ""
-        } else {
-            " (longer than a half-period)"
-        }
+        p.t_cool_s
     );
     if let Some(st) = &p.stall {
         let _ = writeln!(
             s,
-            "  stall margin: {:.4} N/mm (beam falling stiffness {:.4} - actuators {:.4}); stalls above {}",
-            st.margin_n_per_mm,
-            st.falling_stiffness_n_per_mm,
-            st.centring_stiffness_n_per_mm,
-            st.i_stall_a.map_or("20 A or more".to_string(), |v| format!("{v:.4} A"))
+            "  reset margin: {:.4} N (reset force {:.4} N, calibrated - leftover {:.4} N); stalls above {}; zero-slack geometry: slack {:.3} mm, reset force {:.3} N",
+            st.margin_n,
+            st.reset_force_n,
+            st.leftover_force_n,
+            st.i_stall_a
+                .map_or("20 A or more".to_string(), |v| format!("{v:.4} A")),
+            st.geometric_slack_mm,
+            st.geometric_reset_force_n
+        );
+    }
+    for (k, w) in p.power_w.iter().enumerate() {
+        let _ = writeln!(
+            s,
+            "  power, actuator {}: {:.3} W at ambient, {:.3} W at the threshold (R = {:.3} Ω)",
+            k + 1,
+            w.at_ambient_w,
+            w.at_threshold_w,
+            w.r_at_threshold_ohm
         );
     }
     for w in &p.warnings {
@@ -135,6 +143,19 @@ pub fn constants(i: &Inputs, p: &Prediction) -> String {
             h.n_n
         );
     }
+    let sp = &i.snap_prediction;
+    let _ = writeln!(
+        s,
+        "  snap from geometry (ideal beam theory): F_snap {:.3} N (inextensible) to {:.3} N (mode 2 held) vs calibrated {:.3} N, ratio {:.2} to {:.2}; w_rise {:.3} mm vs {:.3} mm, ratio {:.3}",
+        sp.f_snap_inextensible_n,
+        sp.f_snap_mode2_held_n,
+        sp.calibrated_f_snap_n,
+        sp.f_snap_inextensible_ratio,
+        sp.f_snap_mode2_held_ratio,
+        sp.w_rise_mm,
+        sp.calibrated_w_rise_mm,
+        sp.w_rise_ratio
+    );
     let b = &i.beam;
     let _ = writeln!(
         s,
