@@ -94,6 +94,25 @@ pub enum FaceRole {
     FarClampWall,
 }
 
+/// Margin around the sheet on the page, mm.
+pub const PAGE_MARGIN_MM: f64 = 5.0;
+
+/// Width of one character of label text, as a fraction of its height
+/// (generous for the sans-serif fonts cutters and viewers use).
+pub const CHAR_WIDTH_EM: f64 = 0.6;
+
+/// Rough extent of a label, mm.
+#[must_use]
+pub fn label_box(l: &Label) -> kurbo::Rect {
+    let w = l.text.chars().count() as f64 * l.height_mm * CHAR_WIDTH_EM;
+    kurbo::Rect::new(
+        l.at.x,
+        l.at.y - 0.3 * l.height_mm,
+        l.at.x + w,
+        l.at.y + l.height_mm,
+    )
+}
+
 /// A rigid plate of the net.
 #[derive(Clone, Debug)]
 pub struct Face {
@@ -210,6 +229,26 @@ impl Sheet {
         let mut it = self.faces.iter().map(|f| f.outline.bounding_box());
         let first = it.next().unwrap_or(kurbo::Rect::ZERO);
         it.fold(first, |a, b| a.union(b))
+    }
+
+    /// The sheet's size as every output states it: the cut extent and its
+    /// text (the annotation below it, wrapped to the cut extent's width),
+    /// plus [`PAGE_MARGIN_MM`] all round, in whole hundredths of a mm. The
+    /// SVG and DXF pages, the JSON report, the design-rule check's stock
+    /// test and the build sheet all use this one rectangle.
+    #[must_use]
+    pub fn page(&self) -> kurbo::Rect {
+        let mut r = self.bounding_box();
+        for l in &self.labels {
+            r = r.union(label_box(l));
+        }
+        let r = r.inflate(PAGE_MARGIN_MM, PAGE_MARGIN_MM);
+        // Whole hundredths of a millimetre keep the page size stable.
+        let q = |v: f64, up: bool| {
+            let s = v * 100.0;
+            (if up { s.ceil() } else { s.floor() }) / 100.0
+        };
+        kurbo::Rect::new(q(r.x0, false), q(r.y0, false), q(r.x1, true), q(r.y1, true))
     }
 
     /// Classifies every face edge, in face order then edge order.

@@ -398,6 +398,12 @@ fn annotate(sheet: &mut Sheet, design: &Design, oscillators: &[Oscillator]) {
             }
         }
     }
+    // Wrapped to the cut extent's width, so the text never widens the sheet.
+    let chars = ((bb.width() / (h * crate::sheet::CHAR_WIDTH_EM)).floor() as usize).max(24);
+    let lines: Vec<String> = lines
+        .iter()
+        .flat_map(|l| textwrap::wrap(l, chars).into_iter().map(|c| c.into_owned()))
+        .collect();
     for (k, text) in lines.into_iter().enumerate() {
         sheet.labels.push(Label {
             text,

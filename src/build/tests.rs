@@ -82,3 +82,37 @@ fn an_actuator_too_short_to_tie_is_refused() {
     assert_eq!(key, "parts.anchors.spans");
     assert!(message.contains("0.000 mm long"), "{message}");
 }
+
+#[test]
+fn the_annotation_wraps_and_never_widens_the_sheet() {
+    let switch = crate::input::Source::built_in("switch").unwrap();
+    for (src, sets) in [
+        (switch, vec![]),
+        (
+            Source::reference(),
+            vec!["supply.current_a=0.3".to_string()],
+        ),
+        (
+            Source::reference(),
+            vec!["supply.current_a=0.75".to_string()],
+        ),
+    ] {
+        let b = build(&load(&src, &sets).unwrap()).unwrap();
+        let cut = b.sheet.bounding_box();
+        let page = b.sheet.page();
+        let margin = crate::sheet::PAGE_MARGIN_MM;
+        assert!(
+            (page.width() - (cut.width() + 2.0 * margin)).abs() < 0.02,
+            "{}: page {} mm wide for {} mm of cut",
+            src.name,
+            page.width(),
+            cut.width()
+        );
+        for l in &b.sheet.labels {
+            assert!(crate::sheet::label_box(l).x1 <= cut.x1 + 1e-9, "{}", l.text);
+        }
+    }
+    let b = build(&load(&crate::input::Source::built_in("switch").unwrap(), &[]).unwrap()).unwrap();
+    assert!(!b.prediction.oscillates);
+    assert!(b.prediction.delay_s.is_some());
+}

@@ -90,7 +90,7 @@ pub fn to_string(built: &Built) -> String {
     let _ = writeln!(o, "| --- | --- |");
     let _ = writeln!(
         o,
-        "| {} {} mm | one sheet, at least {:.0} × {:.0} mm |",
+        "| {} {} mm | one sheet, at least {:.1} × {:.1} mm |",
         d.material.film,
         d.material.thickness_mm,
         page.width_mm(),

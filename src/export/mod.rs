@@ -18,8 +18,7 @@ use crate::error::Error;
 use kurbo::{Point, Rect};
 use std::path::{Path, PathBuf};
 
-/// Margin around the sheet on the page, mm.
-pub const PAGE_MARGIN_MM: f64 = 5.0;
+pub use crate::sheet::{label_box, PAGE_MARGIN_MM};
 
 /// The page a sheet is drawn on.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -38,19 +37,7 @@ impl Page {
     /// The page that holds every face, hole, mark and label of `s`.
     #[must_use]
     pub fn of_sheet(s: &crate::sheet::Sheet) -> Page {
-        let mut r = s.bounding_box();
-        for l in &s.labels {
-            r = r.union(label_box(l));
-        }
-        let r = r.inflate(PAGE_MARGIN_MM, PAGE_MARGIN_MM);
-        // Whole hundredths of a millimetre keep the page size stable.
-        let q = |v: f64, up: bool| {
-            let s = v * 100.0;
-            (if up { s.ceil() } else { s.floor() }) / 100.0
-        };
-        Page {
-            rect: Rect::new(q(r.x0, false), q(r.y0, false), q(r.x1, true), q(r.y1, true)),
-        }
+        Page { rect: s.page() }
     }
 
     /// Page width, mm.
@@ -70,18 +57,6 @@ impl Page {
     pub fn to_page(&self, p: Point) -> Point {
         Point::new(p.x - self.rect.x0, p.y - self.rect.y0)
     }
-}
-
-/// Rough extent of a label (0.6 em per character), mm.
-#[must_use]
-pub fn label_box(l: &crate::sheet::Label) -> Rect {
-    let w = l.text.chars().count() as f64 * l.height_mm * 0.6;
-    Rect::new(
-        l.at.x,
-        l.at.y - 0.3 * l.height_mm,
-        l.at.x + w,
-        l.at.y + l.height_mm,
-    )
 }
 
 /// Formats a length for text formats: at most 4 decimals, no trailing

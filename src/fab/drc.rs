@@ -409,7 +409,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         }
     }
     if let Some((w, h)) = stock_mm {
-        let bb = sheet.bounding_box();
+        let bb = sheet.page();
         let fits = |a: f64, b: f64| a <= w + 1e-9 && b <= h + 1e-9;
         if !fits(bb.width(), bb.height()) && !fits(bb.height(), bb.width()) {
             out.push(Finding {

@@ -181,14 +181,15 @@ fn folds_must_run_edge_to_edge_and_miss_holes() {
 #[test]
 fn the_sheet_must_fit_the_stock_either_way_round() {
     let s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 200.0, 100.0))]);
+    // The sheet's size is its cut extent plus the 5 mm margin.
     let f = |w, h| check(&s, &Profile::default(), Some((w, h)));
-    assert!(f(200.0, 100.0).is_empty());
-    assert!(f(100.0, 200.0).is_empty());
-    let r = f(199.9, 199.9);
+    assert!(f(210.0, 110.0).is_empty());
+    assert!(f(110.0, 210.0).is_empty());
+    let r = f(209.9, 209.9);
     assert_eq!(r.len(), 1);
     assert_eq!(r[0].rule, Rule::Stock);
     assert!(
-        r[0].message.contains("200.0 × 100.0 mm"),
+        r[0].message.contains("210.0 × 110.0 mm"),
         "{}",
         r[0].message
     );
