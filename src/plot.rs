@@ -102,7 +102,7 @@ pub fn sweep_svg(vary: &[Vary], rows: &[Row]) -> String {
             let pts = thin(pts, 2000);
             let label = match second {
                 None => "T_osc".to_string(),
-                Some(v) => format!("{} = {g}", v.key),
+                Some(v) => crate::export::text::svg(&format!("{} = {g}", v.key)),
             };
             if let Ok(s) = chart.draw_series(LineSeries::new(pts, colour.stroke_width(2))) {
                 s.label(label).legend(move |(x, y)| {

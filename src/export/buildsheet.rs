@@ -1,6 +1,7 @@
 //! A build sheet for people (Markdown): bill of materials, fold order,
 //! wiring and the predicted period.
 
+use super::text::markdown as md;
 use super::Page;
 use crate::build::Built;
 use crate::model::amps;
@@ -44,16 +45,17 @@ fn folds_in_order(built: &Built) -> Vec<usize> {
     order
 }
 
-/// The build sheet's Markdown text.
+/// The build sheet's Markdown text. Every name and sentence from the
+/// design passes through [`super::text::markdown`], so it renders as text.
 pub fn to_string(built: &Built) -> String {
     let d = &built.design;
     let p = &built.prediction;
     let s = &built.sheet;
     let page = Page::of(built);
     let mut o = String::new();
-    let _ = writeln!(o, "# Build sheet: {}\n", d.design.name);
+    let _ = writeln!(o, "# Build sheet: {}\n", md(&d.design.name));
     if !d.design.description.is_empty() {
-        let _ = writeln!(o, "{}\n", d.design.description);
+        let _ = writeln!(o, "{}\n", md(&d.design.description));
     }
     let _ = writeln!(o, "## Prediction\n");
     match p.t_osc_s {
@@ -66,13 +68,15 @@ pub fn to_string(built: &Built) -> String {
             let _ = writeln!(
                 o,
                 "- {what}: **{t:.3} s** at {:.3} A ({} model, {} environment)",
-                p.current_a, p.model, d.environment.preset
+                p.current_a,
+                md(&p.model),
+                md(&d.environment.preset)
             );
         }
         None => {
             let _ = writeln!(o, "- **will not oscillate** at {:.3} A:", p.current_a);
             for r in &p.reasons {
-                let _ = writeln!(o, "  - {r}");
+                let _ = writeln!(o, "  - {}", md(r));
             }
         }
     }
@@ -89,7 +93,7 @@ pub fn to_string(built: &Built) -> String {
         amps(p.window_a.and_then(|w| w.1))
     );
     for w in &p.warnings {
-        let _ = writeln!(o, "- note: {w}");
+        let _ = writeln!(o, "- note: {}", md(w));
     }
 
     let _ = writeln!(o, "\n## Bill of materials\n");
@@ -98,7 +102,7 @@ pub fn to_string(built: &Built) -> String {
     let _ = writeln!(
         o,
         "| {} {} mm | one sheet, at least {:.0} × {:.0} mm |",
-        d.material.film,
+        md(&d.material.film),
         d.material.thickness_mm,
         page.width_mm(),
         page.height_mm()
@@ -110,8 +114,8 @@ pub fn to_string(built: &Built) -> String {
             k + 1,
             a.length_mm,
             a.length_mm + KNOT_ALLOWANCE_MM,
-            a.from,
-            a.to
+            md(&a.from),
+            md(&a.to)
         );
     }
     let pads = s.marks.iter().filter(|m| m.name.starts_with("pad")).count();
@@ -169,10 +173,10 @@ pub fn to_string(built: &Built) -> String {
             o,
             "{}. {}.{} to {}.{}: {kind} {:.0}°",
             n + 1,
-            a.part,
-            a.name,
-            b.part,
-            b.name,
+            md(&a.part),
+            md(&a.name),
+            md(&b.part),
+            md(&b.name),
             f.angle_deg.abs()
         );
     }
@@ -202,6 +206,8 @@ pub fn to_string(built: &Built) -> String {
     let _ = writeln!(
         o,
         "\n## Files\n\n- `{0}.svg`, `{0}.dxf`: the sheet to cut\n- `{0}.json`: the full report\n- `{0}.obj`: the folded shape\n- `{0}.png`: preview",
+        // A file-name-safe stem (checked on load) inside code spans, where
+        // a backslash would show.
         d.design.name
     );
     o

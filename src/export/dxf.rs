@@ -125,7 +125,7 @@ pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
             let t = Text {
                 location: DxfPoint::new(x, y, 0.0),
                 text_height: l.height_mm,
-                value: l.text.clone(),
+                value: super::text::dxf(&l.text),
                 ..Default::default()
             };
             d.add_entity(entity(layer, EntityType::Text(t)));
@@ -278,13 +278,7 @@ pub fn r12(built: &Built, plan: &Plan) -> String {
             pair(20, &f(y));
             pair(30, "0.0");
             pair(40, &f(l.height_mm));
-            // R12 text is plain ASCII.
-            let ascii: String = l
-                .text
-                .chars()
-                .map(|c| if c.is_ascii() { c } else { '?' })
-                .collect();
-            pair(1, &ascii);
+            pair(1, &super::text::dxf_r12(&l.text));
         }
     }
     pair(0, "ENDSEC");

@@ -13,6 +13,7 @@ pub mod obj;
 pub mod png;
 pub mod svg;
 pub mod table;
+pub mod text;
 
 use crate::build::Built;
 use crate::error::Error;

@@ -93,7 +93,7 @@ fn layer_group(layer: Layer, opts: &Options) -> Group {
 
 fn text(l: &crate::sheet::Label, f: &Flip, opts: &Options) -> Text {
     let (x, y) = f.p(l.at);
-    Text::new(l.text.clone())
+    Text::new(super::text::svg(&l.text))
         .set("x", x)
         .set("y", y)
         .set("font-family", "sans-serif")
@@ -147,14 +147,14 @@ pub fn render(plan: &Plan, mut page: Page, title: &str, metadata: &str, opts: &O
     let (w, h) = (num(page.width_mm()), num(page.height_mm()));
     let mut meta = Element::new("metadata");
     meta.assign("id", "cutfold");
-    meta.append(TextNode::new(metadata));
+    meta.append(TextNode::new(super::text::svg(metadata)));
     let mut doc = Document::new()
         .set("xmlns:inkscape", INKSCAPE_NS)
         .set("version", "1.1")
         .set("width", format!("{w}mm"))
         .set("height", format!("{h}mm"))
         .set("viewBox", format!("0 0 {w} {h}"))
-        .add(Title::new(title))
+        .add(Title::new(super::text::svg(title)))
         .add(meta);
     for layer in DOCUMENT_ORDER {
         let mut g = layer_group(layer, opts);
@@ -167,7 +167,10 @@ pub fn render(plan: &Plan, mut page: Page, title: &str, metadata: &str, opts: &O
                 }
             }
             if it.what.starts_with("hole:") || it.what.starts_with("mark:") {
-                path = path.set("class", it.what.split(':').nth(1).unwrap_or("").to_string());
+                path = path.set(
+                    "class",
+                    super::text::svg_token(it.what.split(':').nth(1).unwrap_or("")),
+                );
             }
             g = g.add(path);
         }
