@@ -146,6 +146,12 @@ pub enum Error {
     /// The sheet cannot be made with the chosen profile.
     #[error(transparent)]
     Fab(#[from] crate::fab::FabError),
+    /// The output folder named (`-o`) is an existing file.
+    #[error("{path}: is a file, not a folder: name an output folder with -o")]
+    OutputNotFolder {
+        /// The path given.
+        path: String,
+    },
     /// Writing an output file failed.
     #[error("{path}: cannot write: {source}")]
     Write {

@@ -372,6 +372,7 @@ fn drc_gate(
 }
 
 fn run_build(args: &BuildArgs) -> Result<(), Fail> {
+    export::write::check_folder(&args.output).map_err(write_fail)?;
     let prof = profile(&args.fab)?;
     let stock_mm = stock(&args.stock)?;
     let dxf_version: export::dxf::Version = args
@@ -395,9 +396,11 @@ fn run_build(args: &BuildArgs) -> Result<(), Fail> {
         formats: args.format.clone(),
     };
     let files = export::render(&built, &plan, &findings, &opts).map_err(write_fail)?;
-    for (name, bytes) in &files {
-        let path = args.output.join(name);
-        export::write_atomic(&path, bytes).map_err(write_fail)?;
+    let out = export::OutputDir::open(&args.output).map_err(write_fail)?;
+    for path in out
+        .write_set(&built.design.design.name, &files)
+        .map_err(write_fail)?
+    {
         println!("wrote {}", path.display());
     }
     println!("{}", summary(&built));
@@ -549,7 +552,11 @@ fn run_panel(args: &PanelArgs) -> Result<ExitCode, Fail> {
 
 fn write_fail(e: Error) -> Fail {
     Fail {
-        code: 1,
+        code: if matches!(e, Error::OutputNotFolder { .. }) {
+            2
+        } else {
+            1
+        },
         message: e.to_string(),
     }
 }
@@ -712,13 +719,14 @@ fn lib_fail(source: &Source, sets: &[String], e: Error) -> Fail {
             code: 1,
             message: f.to_string(),
         },
-        w @ Error::Write { .. } => write_fail(w),
+        w @ (Error::Write { .. } | Error::OutputNotFolder { .. }) => write_fail(w),
     }
 }
 
 fn write(dir: &std::path::Path, name: &str, bytes: &[u8]) -> Result<(), Fail> {
-    let path = dir.join(name);
-    export::write_atomic(&path, bytes).map_err(write_fail)?;
+    let path = export::OutputDir::open(dir)
+        .and_then(|d| d.write(name, bytes))
+        .map_err(write_fail)?;
     eprintln!("wrote {}", path.display());
     Ok(())
 }

@@ -14,12 +14,14 @@ pub mod png;
 pub mod svg;
 pub mod table;
 pub mod text;
+pub mod write;
+
+pub use write::{write_atomic, OutputDir};
 
 use crate::build::Built;
 use crate::error::Error;
 use crate::sheet::Layer;
 use kurbo::{Point, Rect};
-use std::path::{Path, PathBuf};
 
 /// Margin around the sheet on the page, mm.
 pub const PAGE_MARGIN_MM: f64 = 5.0;
@@ -140,30 +142,6 @@ pub const DOCUMENT_ORDER: [Layer; 6] = [
     Layer::CutOuter,
     Layer::Annotate,
 ];
-
-/// Writes `bytes` to `path` through a temporary file in the same folder
-/// and a rename, so a failed run never leaves a half-written file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let err = |source| Error::Write {
-        path: path.display().to_string(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(err)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp: PathBuf = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(err)
-}
 
 /// Output formats, in the order they are written.
 pub const FORMATS: [&str; 7] = ["svg", "dxf", "fold", "json", "png", "obj", "md"];
