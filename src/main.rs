@@ -178,6 +178,11 @@ struct BuildArgs {
     /// DXF version: r2000 (default) or r12 for old cutter software.
     #[arg(long, default_value = "r2000")]
     dxf_version: String,
+    /// How DXF arcs are written: bulge (polylines with bulges, R2000's
+    /// default), arcs (LINE/ARC/CIRCLE, R12's default; for OpenSCAD and
+    /// older cutter software) or lines:TOL (LINEs within TOL mm of arcs).
+    #[arg(long, value_name = "bulge|arcs|lines:TOL")]
+    dxf_curves: Option<export::curves::Curves>,
     /// Stock sheet size WxH in mm; the design-rule check fails if the sheet
     /// does not fit.
     #[arg(long, value_name = "WxH")]
@@ -393,6 +398,7 @@ fn run_build(args: &BuildArgs) -> Result<(), Fail> {
         profile: prof,
         preview: false,
         dxf_version,
+        dxf_curves: args.dxf_curves,
         formats: args.format.clone(),
     };
     let files = export::render(&built, &plan, &findings, &opts).map_err(write_fail)?;
@@ -690,6 +696,7 @@ fn main() -> ExitCode {
             output: PathBuf::from("out"),
             format: Vec::new(),
             dxf_version: "r2000".into(),
+            dxf_curves: None,
             stock: None,
         })
         .map(|_| ExitCode::SUCCESS),

@@ -424,9 +424,37 @@ fn r12_dxf_reads_back() {
             "{t}: R12 must not carry subclass markers"
         );
         let d = dxf::Drawing::load(&mut bytes.as_slice()).unwrap_or_else(|e| panic!("{t}: {e}"));
+        // LINE, ARC and CIRCLE only by default: old cutter software and
+        // OpenSCAD read no POLYLINE.
+        use dxf::entities::EntityType as E;
+        for e in d.entities() {
+            assert!(
+                matches!(
+                    e.specific,
+                    E::Line(_) | E::Arc(_) | E::Circle(_) | E::Text(_)
+                ),
+                "{t}: {:?}",
+                e.specific
+            );
+        }
+        let circles = d
+            .entities()
+            .filter(|e| matches!(e.specific, E::Circle(_)))
+            .count();
+        let holes = plan
+            .items
+            .iter()
+            .filter(|i| i.path.closed && i.path.vertices.len() == 2)
+            .count();
+        assert_eq!(circles, holes, "{t}");
+        // With bulges, one POLYLINE per closed contour.
+        let bytes =
+            export::dxf::plan_to_bytes_with(&b, &plan, Version::R12, export::curves::Curves::Bulge)
+                .unwrap();
+        let d = dxf::Drawing::load(&mut bytes.as_slice()).unwrap_or_else(|e| panic!("{t}: {e}"));
         let polylines = d
             .entities()
-            .filter(|e| matches!(e.specific, dxf::entities::EntityType::Polyline(_)))
+            .filter(|e| matches!(e.specific, E::Polyline(_)))
             .count();
         let closed = plan.items.iter().filter(|i| i.path.closed).count();
         assert_eq!(polylines, closed, "{t}");

@@ -219,6 +219,26 @@ fn dxf_passes_ezdxf_audit_when_available() {
             ),
             ("r12", export::dxf::to_bytes(&built, Version::R12).unwrap()),
             (
+                "r12-bulge",
+                export::dxf::plan_to_bytes_with(
+                    &built,
+                    &plan,
+                    Version::R12,
+                    export::curves::Curves::Bulge,
+                )
+                .unwrap(),
+            ),
+            (
+                "r2000-arcs",
+                export::dxf::plan_to_bytes_with(
+                    &built,
+                    &plan,
+                    Version::R2000,
+                    export::curves::Curves::Arcs,
+                )
+                .unwrap(),
+            ),
+            (
                 "laser",
                 export::dxf::plan_to_bytes(&built, &plan, Version::R2000).unwrap(),
             ),
@@ -234,15 +254,19 @@ import sys, ezdxf
 doc = ezdxf.readfile(sys.argv[1])
 a = doc.audit()
 bad = [(e.code, e.message) for e in a.errors] + [(f.code, f.message) for f in a.fixes]
-if sys.argv[2] == "r12":
+kind = sys.argv[2]
+if kind.startswith("r12"):
     assert doc.dxfversion == "AC1009", doc.dxfversion
 else:
     assert doc.header["$INSUNITS"] == 4, doc.header["$INSUNITS"]
     assert doc.dxfversion == "AC1015", doc.dxfversion
 for e in doc.modelspace():
     if e.dxf.layer.startswith("CUT_"):
-        kind = "POLYLINE" if sys.argv[2] == "r12" else "LWPOLYLINE"
-        assert e.dxftype() == kind and e.is_closed, (e.dxftype(), e.dxf.layer)
+        if kind in ("r12", "r2000-arcs"):
+            assert e.dxftype() in ("LINE", "ARC", "CIRCLE"), (e.dxftype(), e.dxf.layer)
+        else:
+            want = "POLYLINE" if kind == "r12-bulge" else "LWPOLYLINE"
+            assert e.dxftype() == want and e.is_closed, (e.dxftype(), e.dxf.layer)
 if bad:
     print(bad); sys.exit(1)
 "#;
@@ -263,7 +287,7 @@ if bad:
 fn svg_reads_back_at_true_scale_in_a_second_parser_when_available() {
     if !common::optional_reader(
         common::python_has("svgelements"),
-        "CUTFOLD_REQUIRE_EZDXF",
+        "CUTFOLD_REQUIRE_SVGELEMENTS",
         "svgelements",
     ) {
         return;

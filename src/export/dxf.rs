@@ -1,10 +1,12 @@
 //! DXF writer (dxf crate): R2000 with `$INSUNITS` = 4 (mm) and
 //! `$MEASUREMENT` = 1 (metric); one closed LWPOLYLINE per contour with arcs
-//! as bulges; folds as LINEs; ACI colour on each layer *and* each entity
-//! (some importers ignore BYLAYER); entity lineweight BYLAYER.
+//! as bulges, or LINE/ARC/CIRCLE entities (see [`super::curves`]); folds as
+//! LINEs; ACI colour on each layer *and* each entity (some importers ignore
+//! BYLAYER); entity lineweight BYLAYER.
 //!
 //! Dates and GUIDs are fixed so the same design gives the same bytes.
 
+use super::curves::{primitives, Curves, Primitive};
 use super::{Page, DOCUMENT_ORDER};
 use crate::build::Built;
 use crate::error::Error;
@@ -12,7 +14,7 @@ use crate::fab::{FabPath, Plan};
 use crate::geom::snap;
 use crate::sheet::Layer;
 use chrono::TimeZone;
-use dxf::entities::{Entity, EntityType, Line, LwPolyline, Text};
+use dxf::entities::{Arc, Circle, Entity, EntityType, Line, LwPolyline, Text};
 use dxf::enums::{AcadVersion, DrawingUnits, Units};
 use dxf::tables::Layer as DxfLayer;
 use dxf::{Color, Drawing, LwPolylineVertex, Point as DxfPoint};
@@ -72,8 +74,38 @@ fn polyline(page: &Page, p: &FabPath) -> LwPolyline {
     pl
 }
 
-/// Builds the R2000 drawing of a plan.
+/// A primitive as a dxf crate entity type, in page coordinates.
+fn primitive_entity(page: &Page, p: &Primitive) -> EntityType {
+    let at = |q: Point| {
+        let (x, y) = pt(page, q);
+        DxfPoint::new(x, y, 0.0)
+    };
+    match *p {
+        Primitive::Line { a, b } => EntityType::Line(Line::new(at(a), at(b))),
+        Primitive::Arc {
+            center,
+            radius_mm,
+            start_deg,
+            end_deg,
+        } => EntityType::Arc(Arc::new(
+            at(center),
+            snap(radius_mm),
+            snap(start_deg),
+            snap(end_deg),
+        )),
+        Primitive::Circle { center, radius_mm } => {
+            EntityType::Circle(Circle::new(at(center), snap(radius_mm)))
+        }
+    }
+}
+
+/// Builds the R2000 drawing of a plan, arcs as bulges.
 pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
+    drawing_with(built, plan, Curves::Bulge)
+}
+
+/// Builds the R2000 drawing of a plan with arcs drawn as `curves` says.
+pub fn drawing_with(built: &Built, plan: &Plan, curves: Curves) -> Drawing {
     let page = Page::of(built);
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R2000;
@@ -116,8 +148,12 @@ pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
                         DxfPoint::new(x2, y2, 0.0),
                     )),
                 ));
-            } else {
+            } else if curves == Curves::Bulge {
                 d.add_entity(entity(layer, EntityType::LwPolyline(polyline(&page, p))));
+            } else {
+                for prim in primitives(p, curves) {
+                    d.add_entity(entity(layer, primitive_entity(&page, &prim)));
+                }
             }
         }
         for l in plan.labels.iter().filter(|l| l.layer == layer) {
@@ -134,12 +170,23 @@ pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
     d
 }
 
-/// The DXF file's bytes for a plan.
+/// The DXF file's bytes for a plan, curves as the version's default
+/// ([`Curves::default_for`]).
 pub fn plan_to_bytes(built: &Built, plan: &Plan, version: Version) -> Result<Vec<u8>, Error> {
+    plan_to_bytes_with(built, plan, version, Curves::default_for(version))
+}
+
+/// The DXF file's bytes for a plan, arcs drawn as `curves` says.
+pub fn plan_to_bytes_with(
+    built: &Built,
+    plan: &Plan,
+    version: Version,
+    curves: Curves,
+) -> Result<Vec<u8>, Error> {
     if version == Version::R12 {
-        return Ok(r12(built, plan).into_bytes());
+        return Ok(r12_with(built, plan, curves).into_bytes());
     }
-    let d = drawing(built, plan);
+    let d = drawing_with(built, plan, curves);
     let mut out = Vec::new();
     d.save(&mut out).map_err(|e| Error::Write {
         path: format!("{}.dxf", built.design.design.name),
@@ -155,26 +202,77 @@ pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
     plan_to_bytes(built, &plan, version)
 }
 
+/// A real number as R12 writes it: at most 6 decimals, always a point.
+fn f(v: f64) -> String {
+    let s = format!("{:.6}", snap(v));
+    let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
+    if s == "-0" || s.is_empty() {
+        "0.0".to_string()
+    } else if s.contains('.') {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// One LINE, ARC or CIRCLE in R12 group codes.
+fn r12_primitive(
+    pair: &mut impl FnMut(i32, &str),
+    page: &Page,
+    layer: &str,
+    aci: &str,
+    p: &Primitive,
+) {
+    let mut head = |kind: &str, at: Point| {
+        let (x, y) = pt(page, at);
+        pair(0, kind);
+        pair(8, layer);
+        pair(62, aci);
+        pair(10, &f(x));
+        pair(20, &f(y));
+        pair(30, "0.0");
+    };
+    match *p {
+        Primitive::Line { a, b } => {
+            head("LINE", a);
+            let (x, y) = pt(page, b);
+            pair(11, &f(x));
+            pair(21, &f(y));
+            pair(31, "0.0");
+        }
+        Primitive::Arc {
+            center,
+            radius_mm,
+            start_deg,
+            end_deg,
+        } => {
+            head("ARC", center);
+            pair(40, &f(radius_mm));
+            pair(50, &f(start_deg));
+            pair(51, &f(end_deg));
+        }
+        Primitive::Circle { center, radius_mm } => {
+            head("CIRCLE", center);
+            pair(40, &f(radius_mm));
+        }
+    }
+}
+
+/// The R12 file of a plan, contours as LINE/ARC/CIRCLE (R12's default).
+pub fn r12(built: &Built, plan: &Plan) -> String {
+    r12_with(built, plan, Curves::Arcs)
+}
+
 /// An R12 file written here, not with the dxf crate: its R12 writer emits
 /// R2000 subclass markers that strict readers reject and drops
-/// LWPOLYLINEs. R12 has no LWPOLYLINE, so contours are POLYLINE / VERTEX /
-/// SEQEND with bulges; no handles (`$HANDLING` 0), as R12 allows.
-pub fn r12(built: &Built, plan: &Plan) -> String {
+/// LWPOLYLINEs. R12 has no LWPOLYLINE, so with [`Curves::Bulge`] contours
+/// are POLYLINE / VERTEX / SEQEND with bulges; otherwise LINE, ARC and
+/// CIRCLE entities. No handles (`$HANDLING` 0), as R12 allows.
+pub fn r12_with(built: &Built, plan: &Plan, curves: Curves) -> String {
     let page = Page::of(built);
     let mut o = String::new();
     let mut pair = |code: i32, v: &str| {
         o.push_str(&format!("{code:>3}\r\n{v}\r\n"));
-    };
-    let f = |v: f64| {
-        let s = format!("{:.6}", snap(v));
-        let s = s.trim_end_matches('0').trim_end_matches('.').to_string();
-        if s == "-0" || s.is_empty() {
-            "0.0".to_string()
-        } else if s.contains('.') {
-            s
-        } else {
-            format!("{s}.0")
-        }
     };
     pair(0, "SECTION");
     pair(2, "HEADER");
@@ -227,18 +325,18 @@ pub fn r12(built: &Built, plan: &Plan) -> String {
         let aci = format!("{}", layer.aci());
         for it in plan.items.iter().filter(|i| i.layer == layer) {
             let p = &it.path;
-            if p.is_straight_line() {
-                let (x1, y1) = pt(&page, p.vertices[0].p);
-                let (x2, y2) = pt(&page, p.vertices[1].p);
-                pair(0, "LINE");
-                pair(8, layer.name());
-                pair(62, &aci);
-                pair(10, &f(x1));
-                pair(20, &f(y1));
-                pair(30, "0.0");
-                pair(11, &f(x2));
-                pair(21, &f(y2));
-                pair(31, "0.0");
+            if p.is_straight_line() || curves != Curves::Bulge {
+                let prims = if p.is_straight_line() {
+                    vec![Primitive::Line {
+                        a: p.vertices[0].p,
+                        b: p.vertices[1].p,
+                    }]
+                } else {
+                    primitives(p, curves)
+                };
+                for prim in prims {
+                    r12_primitive(&mut pair, &page, layer.name(), &aci, &prim);
+                }
                 continue;
             }
             pair(0, "POLYLINE");

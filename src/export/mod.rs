@@ -6,6 +6,7 @@
 //! is the one place where y is flipped.
 
 pub mod buildsheet;
+pub mod curves;
 pub mod dxf;
 pub mod fold;
 pub mod json;
@@ -105,6 +106,9 @@ pub struct Options {
     pub preview: bool,
     /// DXF version to write.
     pub dxf_version: dxf::Version,
+    /// How DXF arcs are written; `None` for the version's default
+    /// ([`curves::Curves::default_for`]).
+    pub dxf_curves: Option<curves::Curves>,
     /// Formats to write (see [`FORMATS`]); empty for all.
     pub formats: Vec<String>,
 }
@@ -115,6 +119,7 @@ impl Default for Options {
             profile: crate::fab::Profile::default(),
             preview: false,
             dxf_version: dxf::Version::R2000,
+            dxf_curves: None,
             formats: Vec::new(),
         }
     }
@@ -171,7 +176,13 @@ pub fn render(
         }
         let bytes = match f {
             "svg" => svg::with_plan(built, plan, opts).into_bytes(),
-            "dxf" => dxf::plan_to_bytes(built, plan, opts.dxf_version)?,
+            "dxf" => dxf::plan_to_bytes_with(
+                built,
+                plan,
+                opts.dxf_version,
+                opts.dxf_curves
+                    .unwrap_or(curves::Curves::default_for(opts.dxf_version)),
+            )?,
             "fold" => fold::to_string(built)?.into_bytes(),
             "json" => json::to_string_with(built, plan, findings).into_bytes(),
             "png" => png::with_plan(built, plan, opts)?,

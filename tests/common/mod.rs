@@ -34,22 +34,38 @@ pub fn templates() -> Vec<String> {
 
 /// Whether an optional third-party reader is installed. When the CI
 /// variable `require_env` is set it must be (the test fails otherwise);
-/// without it a missing reader skips the check with a message.
+/// without it a missing reader skips the check with one line on the
+/// terminal, `skipped: ... not installed`, printed past the test harness's
+/// output capture so that it shows in a passing run (once per reader and
+/// test binary).
 pub fn optional_reader(have: bool, require_env: &str, what: &str) -> bool {
+    use std::io::Write as _;
+    static SAID: std::sync::Mutex<Vec<String>> = std::sync::Mutex::new(Vec::new());
     if !have {
         assert!(
             std::env::var_os(require_env).is_none(),
             "{require_env} is set but {what} is not installed"
         );
-        eprintln!("{what} not installed: check skipped (CI installs it)");
+        let mut said = SAID.lock().unwrap_or_else(|e| e.into_inner());
+        if !said.iter().any(|s| s == what) {
+            said.push(what.to_string());
+            // Not eprintln!: the harness captures that.
+            let _ = writeln!(
+                std::io::stderr(),
+                "skipped: {what} not installed (its checks do not run; .ci/run installs it and sets {require_env})"
+            );
+        }
     }
     have
 }
 
-/// Whether python3 can import `module`.
+/// Whether python3 can import `module` (quietly: no traceback when it
+/// cannot).
 pub fn python_has(module: &str) -> bool {
     std::process::Command::new("python3")
         .args(["-c", &format!("import {module}")])
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
         .status()
         .is_ok_and(|s| s.success())
 }
