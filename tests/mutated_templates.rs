@@ -210,7 +210,7 @@ fn run(name: &str, text: &str, sets: &[String]) -> Outcome {
         return Outcome::Refused;
     };
     let opts = Options {
-        formats: ["svg", "dxf", "fold", "json", "md"]
+        formats: ["svg", "dxf", "fold", "json", "obj", "md"]
             .map(String::from)
             .to_vec(),
         ..Options::default()
@@ -265,27 +265,46 @@ fn case(templates: &[(String, String)], seed: u64) -> (String, String, Vec<Strin
 fn mutated_templates_never_panic() {
     let templates = templates();
     let started = std::time::Instant::now();
-    let (mut built, mut refused) = (0, 0);
-    let mut panics = Vec::new();
-    for seed in 0..CASES {
-        if KNOWN_PANICS.contains(&seed) {
-            continue;
-        }
-        let (name, t, sets) = case(&templates, seed);
-        match catch(|| run(&name, &t, &sets)) {
-            Ok(Outcome::Built) => built += 1,
-            Ok(Outcome::Refused) => refused += 1,
-            Err(m) => {
-                let changed: Vec<&str> = t
-                    .lines()
-                    .filter(|l| !templates.iter().any(|(_, o)| o.lines().any(|x| x == *l)))
-                    .collect();
-                panics.push(format!(
-                    "seed {seed} ({name}, changed lines {changed:?}, --set {sets:?}): {m}"
-                ))
-            }
-        }
-    }
+    // Seeds split over the cores; each case depends on its seed only.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()) as u64;
+    let results: Vec<(u64, u64, Vec<String>)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..threads)
+            .map(|k| {
+                let templates = &templates;
+                scope.spawn(move || {
+                    let (mut built, mut refused) = (0, 0);
+                    let mut panics = Vec::new();
+                    for seed in (k..CASES).step_by(threads as usize) {
+                        if KNOWN_PANICS.contains(&seed) {
+                            continue;
+                        }
+                        let (name, t, sets) = case(templates, seed);
+                        match catch(|| run(&name, &t, &sets)) {
+                            Ok(Outcome::Built) => built += 1,
+                            Ok(Outcome::Refused) => refused += 1,
+                            Err(m) => {
+                                let changed: Vec<&str> = t
+                                    .lines()
+                                    .filter(|l| {
+                                        !templates.iter().any(|(_, o)| o.lines().any(|x| x == *l))
+                                    })
+                                    .collect();
+                                panics.push(format!(
+                                    "seed {seed} ({name}, changed lines {changed:?}, --set {sets:?}): {m}"
+                                ))
+                            }
+                        }
+                    }
+                    (built, refused, panics)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let built: u64 = results.iter().map(|r| r.0).sum();
+    let refused: u64 = results.iter().map(|r| r.1).sum();
+    let mut panics: Vec<String> = results.into_iter().flat_map(|r| r.2).collect();
+    panics.sort();
     let secs = started.elapsed().as_secs_f64();
     eprintln!(
         "{CASES} mutated designs in {secs:.1} s: {built} built, {refused} refused, {} panics",
