@@ -254,8 +254,9 @@ mod tests {
         let hole = FabPath::closed(Contour::circle(Point::new(0.0, 0.0), 2.0));
         let tol = 0.01;
         let p = primitives(&hole, Curves::Lines { tolerance_mm: tol });
-        // 2 mm radius, 0.01 mm: chords of at most 2 acos(0.995) = 0.2 rad.
-        assert_eq!(p.len(), 64, "{}", p.len());
+        // 2 mm radius, 0.01 mm: chords of at most 2 acos(0.995) = 0.2 rad,
+        // 16 per half circle.
+        assert_eq!(p.len(), 32, "{}", p.len());
         let mut area = 0.0;
         for w in p.windows(2) {
             let (Primitive::Line { b, .. }, Primitive::Line { a, .. }) = (w[0], w[1]) else {
@@ -272,6 +273,8 @@ mod tests {
             area += 0.5 * (a.x * b.y - b.x * a.y);
         }
         let exact = std::f64::consts::PI * 4.0;
-        assert!((exact - area) / exact < 0.002, "{area}");
+        // Chords lose about (4/3) tol / r of the area: 0.67 %.
+        let loss = (exact - area) / exact;
+        assert!(loss > 0.0 && loss < 0.007, "{loss}");
     }
 }
