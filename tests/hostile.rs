@@ -215,3 +215,59 @@ fn build_sheet_renders_hostile_text_as_text() {
         cells(&export::buildsheet::to_string(&with_text("x", "x")))
     );
 }
+
+mod text_properties {
+    use cutfold::export::text;
+    use proptest::prelude::*;
+
+    /// What a Markdown paragraph of `md` reads as, and whether it holds
+    /// anything but one paragraph of plain text.
+    fn rendered(md: &str) -> (String, bool) {
+        use pulldown_cmark::{Event, Parser, Tag, TagEnd};
+        let mut text = String::new();
+        let mut markup = false;
+        for e in Parser::new_ext(md, pulldown_cmark::Options::ENABLE_TABLES) {
+            match e {
+                Event::Text(t) => text.push_str(&t),
+                Event::Start(Tag::Paragraph) | Event::End(TagEnd::Paragraph) => {}
+                _ => markup = true,
+            }
+        }
+        (text, markup)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 2000, ..ProptestConfig::default() })]
+
+        #[test]
+        fn markdown_text_renders_as_itself(s in "[ -~\u{1}\n\r\téü€]{0,40}") {
+            let md = text::markdown(&s);
+            let (shown, markup) = rendered(&format!("{md}\n"));
+            let want: String = s.chars().map(|c| if c.is_control() { ' ' } else { c }).collect();
+            prop_assert!(!markup, "{s:?} -> {md:?}");
+            prop_assert_eq!(shown.trim(), want.trim(), "{:?} -> {:?}", s, md);
+        }
+
+        #[test]
+        fn dxf_values_are_one_line(s in "\\PC{0,300}|[\u{0}-\u{1f}\u{7f}-\u{9f}a ]{0,40}") {
+            for v in [text::dxf(&s), text::dxf_r12(&s)] {
+                prop_assert!(!v.chars().any(char::is_control), "{v:?}");
+                prop_assert!(v.chars().count() <= text::DXF_MAX_CHARS);
+            }
+            prop_assert!(text::dxf_r12(&s).is_ascii());
+        }
+
+        #[test]
+        fn svg_text_is_well_formed_and_reads_back(s in "\\PC{0,60}|[\u{0}-\u{1f}<>&\"'a]{0,30}") {
+            let node = svg::node::Text::new(text::svg(&s));
+            let xml = format!("<t>{node}</t>");
+            let doc = roxmltree::Document::parse(&xml);
+            prop_assert!(doc.is_ok(), "{s:?} -> {xml:?}");
+            let doc = doc.unwrap();
+            let back = doc.root_element().text().unwrap_or("").to_string();
+            // XML parsers normalise line ends; compare without them.
+            let strip = |t: &str| t.replace(['\r', '\n'], "");
+            prop_assert_eq!(strip(&back), strip(&text::svg(&s)));
+        }
+    }
+}
