@@ -9,6 +9,7 @@ measured and exits 1 if a check fails:
   or matches its manifest; temporaries may be left;
 - after the next full run in that folder: no temporary file, and the set
   matches its manifest;
+- the same for RUNS kills right after the first file of the set is written;
 - RUNS pairs of concurrent builds with different currents into one folder:
   the set matches its manifest and all files are from one run.
 """
@@ -66,6 +67,29 @@ with tempfile.TemporaryDirectory() as root:
         if temporaries(d) or verify(d):
             left_after_next += 1
             failures.append("after kill %d: %s %s" % (k, temporaries(d), verify(d)))
+    # Kills in the middle of writing the set: after the first file.
+    mid_mixed = mid_incomplete = mid_left_after_next = 0
+    for k in range(RUNS):
+        args = [BIN, "build", "-o", d, "--set", "supply.current_a=0.62"]
+        p = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        for line in p.stdout:
+            if line.startswith("wrote "):
+                break
+        p.send_signal(signal.SIGKILL)
+        p.wait()
+        v = verify(d)
+        if v == "no manifest":
+            mid_incomplete += 1
+        elif v:
+            mid_mixed += 1
+            failures.append("mid-set kill %d: %s" % (k, v))
+        build(d, "0.6")
+        if temporaries(d) or verify(d):
+            mid_left_after_next += 1
+            failures.append("after mid-set kill %d: %s %s" % (k, temporaries(d), verify(d)))
+    print(f"{RUNS} kill -9 runs after the first file written: {mid_incomplete} announced incomplete "
+          f"(no manifest), {mid_mixed} mixed under a manifest; after the next run: "
+          f"{mid_left_after_next} with temporaries or a mixed set")
     print(f"{RUNS} kill -9 runs: {left_after_kill} left temporaries, {incomplete} left a set "
           f"without manifest (incomplete, announced), {mixed_after_kill} left a mixed set "
           f"under a manifest; after the next run: {left_after_next} with temporaries or a mixed set")

@@ -403,12 +403,10 @@ fn run_build(args: &BuildArgs) -> Result<(), Fail> {
     };
     let files = export::render(&built, &plan, &findings, &opts).map_err(write_fail)?;
     let out = export::OutputDir::open(&args.output).map_err(write_fail)?;
-    for path in out
-        .write_set(&built.design.design.name, &files)
-        .map_err(write_fail)?
-    {
-        println!("wrote {}", path.display());
-    }
+    out.write_set(&built.design.design.name, &files, |p| {
+        println!("wrote {}", p.display())
+    })
+    .map_err(write_fail)?;
     println!("{}", summary(&built));
     for w in &built.prediction.warnings {
         println!("  note: {w}");

@@ -46,6 +46,36 @@ fn killed_runs_leave_no_temporaries_after_the_next_run_and_no_mixed_set() {
 }
 
 #[test]
+fn a_run_killed_in_the_middle_of_its_set_is_announced_incomplete() {
+    use std::io::BufRead;
+    let t = tempfile::tempdir().unwrap();
+    let dir = t.path().join("out");
+    assert!(build(&dir, "0.58").wait().unwrap().success());
+    for k in 0..4 {
+        let mut p = Command::new(env!("CARGO_BIN_EXE_cutfold"))
+            .args(["build", "-o"])
+            .arg(&dir)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::null())
+            .spawn()
+            .unwrap();
+        // Killed right after its first file is in place.
+        let mut first = String::new();
+        std::io::BufReader::new(p.stdout.take().unwrap())
+            .read_line(&mut first)
+            .unwrap();
+        assert!(first.starts_with("wrote "), "{first}");
+        p.kill().unwrap();
+        let _ = p.wait();
+        let e = verify_set(&dir, "oscillator").unwrap_err();
+        assert!(e.contains("manifest.json"), "kill {k}: {e}");
+        assert!(build(&dir, "0.6").wait().unwrap().success());
+        assert!(temporaries(&dir).is_empty());
+        verify_set(&dir, "oscillator").unwrap();
+    }
+}
+
+#[test]
 fn concurrent_builds_into_one_folder_never_mix_their_files() {
     let t = tempfile::tempdir().unwrap();
     let dir = t.path().join("out");

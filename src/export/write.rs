@@ -182,12 +182,14 @@ impl OutputDir {
 
     /// Writes a build's set of files: removes its manifest ([`manifest_name`]),
     /// writes every file, syncs the folder, then writes the manifest (file
-    /// names, sizes and CRC-32s) last. Returns the paths written, the
-    /// manifest's last.
+    /// names, sizes and CRC-32s) last. Calls `on_written` with each path
+    /// as soon as that file is in place (the manifest's last) and returns
+    /// the paths.
     pub fn write_set(
         &self,
         stem: &str,
         files: &[(String, Vec<u8>)],
+        mut on_written: impl FnMut(&Path),
     ) -> Result<Vec<PathBuf>, Error> {
         let manifest = self.path.join(manifest_name(stem));
         match std::fs::remove_file(&manifest) {
@@ -198,12 +200,16 @@ impl OutputDir {
         }
         let mut out = Vec::with_capacity(files.len() + 1);
         for (name, bytes) in files {
-            out.push(self.write(name, bytes)?);
+            let path = self.write(name, bytes)?;
+            on_written(&path);
+            out.push(path);
         }
         self.sync()?;
         let text = manifest_json(files);
-        out.push(self.write(&manifest_name(stem), text.as_bytes())?);
+        let path = self.write(&manifest_name(stem), text.as_bytes())?;
         self.sync()?;
+        on_written(&path);
+        out.push(path);
         Ok(out)
     }
 
@@ -287,7 +293,11 @@ mod tests {
             ("a.svg".to_string(), b"<svg/>".to_vec()),
             ("a.dxf".to_string(), b"0\nEOF\n".to_vec()),
         ];
-        let paths = d.write_set("a", &files).unwrap();
+        let mut seen = Vec::new();
+        let paths = d
+            .write_set("a", &files, |p| seen.push(p.to_path_buf()))
+            .unwrap();
+        assert_eq!(seen, paths);
         assert_eq!(paths.last().unwrap(), &t.path().join("a.manifest.json"));
         assert_eq!(verify_set(t.path(), "a").unwrap(), ["a.svg", "a.dxf"]);
         std::fs::write(t.path().join("a.svg"), b"<svg></svg>").unwrap();
