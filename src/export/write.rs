@@ -127,7 +127,17 @@ impl OutputDir {
     pub fn open(path: &Path) -> Result<OutputDir, Error> {
         check_folder(path)?;
         std::fs::create_dir_all(path).map_err(|e| write_error(path, e))?;
+        // Unix locks the folder itself, so no lock file is left in it;
+        // elsewhere a folder cannot be opened as a file.
+        #[cfg(unix)]
         let lock = File::open(path).map_err(|e| write_error(path, e))?;
+        #[cfg(not(unix))]
+        let lock = std::fs::OpenOptions::new()
+            .create(true)
+            .truncate(false)
+            .write(true)
+            .open(path.join(".cutfold.lock"))
+            .map_err(|e| write_error(path, e))?;
         fs4::fs_std::FileExt::lock_exclusive(&lock).map_err(|e| write_error(path, e))?;
         let dir = OutputDir {
             path: path.to_path_buf(),
