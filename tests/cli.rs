@@ -339,7 +339,7 @@ fn runaway_runs_and_degenerate_parts_are_refused() {
     let long = format!("design.name={}", "n".repeat(100_000));
     refuses(
         &["build", "--set", &long],
-        &["design.name", "at most 64 characters"],
+        &["design.name", "at most 240 characters"],
     );
     refuses(
         &["build", "--set", "material.film=\"a\u{1}b\""],

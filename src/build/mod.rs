@@ -400,9 +400,17 @@ fn annotate(sheet: &mut Sheet, design: &Design, oscillators: &[Oscillator]) {
     }
     // Wrapped to the cut extent's width, so the text never widens the sheet.
     let chars = ((bb.width() / (h * crate::sheet::CHAR_WIDTH_EM)).floor() as usize).max(24);
+    // Control characters (refused in templates, possible from a script)
+    // become spaces first, as the writers show them.
     let lines: Vec<String> = lines
         .iter()
-        .flat_map(|l| textwrap::wrap(l, chars).into_iter().map(|c| c.into_owned()))
+        .map(|l| l.replace(|c: char| c.is_control(), " "))
+        .flat_map(|l| {
+            textwrap::wrap(&l, chars)
+                .into_iter()
+                .map(|c| c.into_owned())
+                .collect::<Vec<_>>()
+        })
         .collect();
     for (k, text) in lines.into_iter().enumerate() {
         sheet.labels.push(Label {

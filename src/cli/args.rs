@@ -134,6 +134,11 @@ pub struct BuildArgs {
     /// DXF version: r2000 (default) or r12 for old cutter software.
     #[arg(long, default_value = "r2000")]
     pub dxf_version: DxfVersion,
+    /// How DXF arcs are written: bulge (polylines with bulges, R2000's
+    /// default), arcs (LINE/ARC/CIRCLE, R12's default; for OpenSCAD and
+    /// older cutter software) or lines:TOL (LINEs within TOL mm of arcs).
+    #[arg(long, value_name = "bulge|arcs|lines:TOL")]
+    pub dxf_curves: Option<cutfold::export::curves::Curves>,
     /// Stock sheet size WxH in mm; the design-rule check fails if the sheet
     /// does not fit.
     #[arg(long, value_name = "WxH", allow_hyphen_values = true)]
@@ -153,6 +158,7 @@ impl BuildArgs {
             output: PathBuf::from("out"),
             format: Vec::new(),
             dxf_version: DxfVersion::R2000,
+            dxf_curves: None,
             stock: None,
             json: false,
         }

@@ -2,12 +2,13 @@
 //! shape and the build sheet.
 
 use super::args::BuildArgs;
-use super::{exit, load, print_json, profile, stock, write, Fail};
+use super::{exit, load, print_json, profile, stock, Fail};
 use cutfold::export;
 use cutfold::model::text;
 
 /// Builds, checks and writes every requested file.
 pub fn run(args: &BuildArgs) -> Result<u8, Fail> {
+    export::write::check_folder(&args.output).map_err(Fail::output)?;
     let prof = profile(&args.fab)?;
     let stock_mm = stock(args.stock.as_deref())?;
     let built = load(&args.design)?;
@@ -17,12 +18,16 @@ pub fn run(args: &BuildArgs) -> Result<u8, Fail> {
         profile: prof,
         preview: false,
         dxf_version: args.dxf_version,
+        dxf_curves: args.dxf_curves,
         formats: args.format.clone(),
     };
     let files = export::render(&built, &plan, &findings, &opts).map_err(Fail::design)?;
-    for (name, bytes) in &files {
-        write(&args.output, name, bytes)?;
-    }
+    // One set of files, written under a lock on the folder, manifest last.
+    let out = export::OutputDir::open(&args.output).map_err(Fail::output)?;
+    out.write_set(&built.design.design.name, &files, |p| {
+        eprintln!("wrote {}", p.display());
+    })
+    .map_err(Fail::output)?;
     let p = &built.prediction;
     if args.json {
         print_json(serde_json::json!({

@@ -58,13 +58,23 @@ impl Fail {
         }
     }
 
+    /// An output that cannot be written: exit 2 when the output folder
+    /// named is a file (bad input), 1 otherwise.
+    pub fn output(e: Error) -> Fail {
+        if matches!(e, Error::OutputNotFolder { .. }) {
+            Fail::input(e)
+        } else {
+            Fail::design(e)
+        }
+    }
+
     /// A library error, its key located where its value came from.
     pub fn from_error(origins: &Origins<'_>, e: Error) -> Fail {
         match e {
             Error::Input(i) => Fail::input(i),
             Error::Build(b) => Fail::from_build(origins, b),
             Error::Fab(f) => Fail::design(f),
-            w @ Error::Write { .. } => Fail::design(w),
+            e => Fail::output(e),
         }
     }
 
@@ -164,8 +174,9 @@ pub fn stock(arg: Option<&str>) -> Result<Option<(f64, f64)>, Fail> {
 
 /// Writes one output file (atomically) and says so on stderr.
 pub fn write(dir: &Path, name: &str, bytes: &[u8]) -> Result<(), Fail> {
-    let path = dir.join(name);
-    cutfold::export::write_atomic(&path, bytes).map_err(Fail::design)?;
+    let path = cutfold::export::OutputDir::open(dir)
+        .and_then(|d| d.write(name, bytes))
+        .map_err(Fail::output)?;
     eprintln!("wrote {}", path.display());
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! A build sheet for people (Markdown): bill of materials, fold order,
 //! wiring and the predicted period.
 
+use super::text::markdown as md;
 use super::Page;
 use crate::build::Built;
 use crate::model::amps;
@@ -44,7 +45,8 @@ fn folds_in_order(built: &Built) -> Vec<usize> {
     order
 }
 
-/// The build sheet's Markdown text.
+/// The build sheet's Markdown text. Every name and sentence from the
+/// design passes through [`super::text::markdown`], so it renders as text.
 #[must_use]
 pub fn to_string(built: &Built) -> String {
     let d = &built.design;
@@ -52,16 +54,15 @@ pub fn to_string(built: &Built) -> String {
     let s = &built.sheet;
     let page = Page::of(built);
     let mut o = String::new();
-    let _ = writeln!(o, "# Build sheet: {}\n", d.design.name);
+    let _ = writeln!(o, "# Build sheet: {}\n", md(&d.design.name));
     if !d.design.description.is_empty() {
-        let _ = writeln!(o, "{}\n", d.design.description);
+        let _ = writeln!(o, "{}\n", md(&d.design.description));
     }
     let _ = writeln!(o, "## Prediction\n");
-    let _ = writeln!(
-        o,
-        "- {}",
-        crate::model::text::verdict(&built.inputs, p, "  - ")
-    );
+    let verdict = crate::model::text::verdict(&built.inputs, p, "");
+    for (i, line) in verdict.lines().enumerate() {
+        let _ = writeln!(o, "{}- {}", if i == 0 { "" } else { "  " }, md(line));
+    }
     if let Some([a, b]) = p.half_periods_s {
         let _ = writeln!(
             o,
@@ -82,7 +83,7 @@ pub fn to_string(built: &Built) -> String {
         );
     }
     for w in &p.warnings {
-        let _ = writeln!(o, "- note: {w}");
+        let _ = writeln!(o, "- note: {}", md(w));
     }
 
     let _ = writeln!(o, "\n## Bill of materials\n");
@@ -91,7 +92,7 @@ pub fn to_string(built: &Built) -> String {
     let _ = writeln!(
         o,
         "| {} {} mm | one sheet, at least {:.1} × {:.1} mm |",
-        d.material.film,
+        md(&d.material.film),
         d.material.thickness_mm,
         page.width_mm(),
         page.height_mm()
@@ -103,8 +104,8 @@ pub fn to_string(built: &Built) -> String {
             k + 1,
             a.length_mm,
             a.length_mm + KNOT_ALLOWANCE_MM,
-            a.from,
-            a.to
+            md(&a.from),
+            md(&a.to)
         );
     }
     let pads = s.marks.iter().filter(|m| m.name.starts_with("pad")).count();
@@ -162,10 +163,10 @@ pub fn to_string(built: &Built) -> String {
             o,
             "{}. {}.{} to {}.{}: {kind} {:.0}°",
             n + 1,
-            a.part,
-            a.name,
-            b.part,
-            b.name,
+            md(&a.part),
+            md(&a.name),
+            md(&b.part),
+            md(&b.name),
             f.angle_deg.abs()
         );
     }
@@ -195,6 +196,8 @@ pub fn to_string(built: &Built) -> String {
     let _ = writeln!(
         o,
         "\n## Files\n\n- `{0}.svg`, `{0}.dxf`: the sheet to cut\n- `{0}.json`: the full report\n- `{0}.obj`: the folded shape\n- `{0}.png`: preview",
+        // A file-name-safe stem (checked on load) inside code spans, where
+        // a backslash would show.
         d.design.name
     );
     o

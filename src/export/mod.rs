@@ -6,17 +6,21 @@
 //! is the one place where y is flipped.
 
 pub mod buildsheet;
+pub mod curves;
 pub mod dxf;
 pub mod fold;
 pub mod json;
 pub mod obj;
 pub mod png;
 pub mod svg;
+pub mod text;
+pub mod write;
+
+pub use write::{write_atomic, OutputDir};
 
 use crate::build::Built;
 use crate::error::Error;
 use kurbo::{Point, Rect};
-use std::path::{Path, PathBuf};
 
 pub use crate::sheet::{label_box, PAGE_MARGIN_MM};
 
@@ -82,6 +86,9 @@ pub struct Options {
     pub preview: bool,
     /// DXF version to write.
     pub dxf_version: dxf::Version,
+    /// How DXF arcs are written; `None` for the version's default
+    /// ([`curves::Curves::default_for`]).
+    pub dxf_curves: Option<curves::Curves>,
     /// Formats to write; empty for all.
     pub formats: Vec<Format>,
 }
@@ -92,6 +99,7 @@ impl Default for Options {
             profile: crate::fab::Profile::default(),
             preview: false,
             dxf_version: dxf::Version::R2000,
+            dxf_curves: None,
             formats: Vec::new(),
         }
     }
@@ -112,30 +120,6 @@ impl Options {
 /// Layers in document order: the cut plan's order (see
 /// [`crate::fab::LAYER_ORDER`]).
 pub use crate::fab::LAYER_ORDER as DOCUMENT_ORDER;
-
-/// Writes `bytes` to `path` through a temporary file in the same folder
-/// and a rename, so a failed run never leaves a half-written file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
-    let err = |source| Error::Write {
-        path: path.display().to_string(),
-        source,
-    };
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    std::fs::create_dir_all(dir).map_err(err)?;
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_default();
-    let tmp: PathBuf = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(err)
-}
 
 /// An output format of a build.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -220,7 +204,13 @@ pub fn render(
         }
         let bytes = match f {
             Format::Svg => svg::with_plan(built, plan, opts).into_bytes(),
-            Format::Dxf => dxf::plan_to_bytes(built, plan, opts.dxf_version)?,
+            Format::Dxf => dxf::plan_to_bytes_with(
+                built,
+                plan,
+                opts.dxf_version,
+                opts.dxf_curves
+                    .unwrap_or(curves::Curves::default_for(opts.dxf_version)),
+            )?,
             Format::Fold => fold::to_string(built)?.into_bytes(),
             Format::Json => json::to_string_with(built, plan, findings).into_bytes(),
             Format::Png => png::with_plan(built, plan, opts)?,

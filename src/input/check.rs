@@ -4,8 +4,11 @@ use super::range::check_range;
 use super::schema::{Design, Preset};
 use super::Invalid;
 
-/// Most characters of a design or part name (file names are built from
-/// them).
+/// Most characters of a design name: output file names are built from it,
+/// and the longest (`NAME.sweep.json`) must stay within the 255 a file
+/// name may have.
+pub const MAX_DESIGN_NAME_CHARS: usize = 240;
+/// Most characters of a part name.
 pub const MAX_NAME_CHARS: usize = 64;
 /// Most characters of a one-line text (description, film).
 pub const MAX_TEXT_CHARS: usize = 500;
@@ -30,7 +33,7 @@ pub fn check(d: &Design) -> Result<(), Invalid> {
         ));
     }
     for (key, text, max) in [
-        ("design.name", &d.design.name, MAX_NAME_CHARS),
+        ("design.name", &d.design.name, MAX_DESIGN_NAME_CHARS),
         ("design.description", &d.design.description, MAX_TEXT_CHARS),
         ("material.film", &d.material.film, MAX_TEXT_CHARS),
     ] {
