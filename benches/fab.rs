@@ -1,47 +1,93 @@
-//! Benchmarks: cut order on a panel of 50 oscillators (against the plain
-//! nearest-neighbour baseline), and panel placement as copies grow.
+//! Benchmarks: the cut plan (one precedence-aware tour) for 50 to 500
+//! oscillators on one sheet, with its travel against the nearest-neighbour
+//! baseline and the spanning-tree lower bound, and panel placement as
+//! copies grow.
 //!
 //!     cargo bench --bench fab
+//!     cargo bench --bench fab -- --measurement-time 2   # quicker
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use cutfold::build::build;
 use cutfold::fab::{plan_many, Profile};
 use cutfold::panel::place;
+use cutfold::sheet::Sheet;
 use cutfold::template::{load, Source};
+use kurbo::{Affine, Vec2};
 use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// `n` copies of `sheet` in a near-square grid, 5 mm apart.
+fn grid(sheet: &Sheet, n: usize) -> Vec<Sheet> {
+    let bb = sheet.bounding_box();
+    let (w, h) = (bb.width() + 5.0, bb.height() + 5.0);
+    let cols = ((n as f64 * h / w).sqrt().ceil() as usize).max(1);
+    (0..n)
+        .map(|k| {
+            let (c, r) = (k % cols, k / cols);
+            sheet.transformed(Affine::translate(Vec2::new(
+                c as f64 * w - bb.x0,
+                r as f64 * h - bb.y0,
+            )))
+        })
+        .collect()
+}
 
 fn bench(c: &mut Criterion) {
     let sheet = build(&load(&Source::reference(), &[]).unwrap())
         .unwrap()
         .sheet;
-    // 50 oscillators on one large stock, so one plan orders them all.
-    let panel = place(std::slice::from_ref(&sheet), 50, (1000.0, 1000.0), 3.0).unwrap();
-    let refs: Vec<&cutfold::sheet::Sheet> = panel.stocks[0].sheets.iter().collect();
     let laser = Profile::built_in("laser").unwrap();
+    // 50 oscillators placed by the panel command's packer on 1000 x 1000.
+    let panel = place(std::slice::from_ref(&sheet), 50, (1000.0, 1000.0), 3.0).unwrap();
+    let refs: Vec<&Sheet> = panel.stocks[0].sheets.iter().collect();
     let plan = plan_many(&refs, &laser).unwrap();
+    let s = &plan.stats;
     eprintln!(
-        "50 oscillators, laser: {} paths, travel {:.0} mm (nearest neighbour {:.0} mm, {:.1} % shorter), cut {:.0} mm, {} pierces, job {:.0} s",
+        "50 oscillators (panel), laser: {} paths, travel {:.0} mm (nearest neighbour {:.0} mm, lower bound {:.0} mm, {:.2} x the bound), {} precedence violations",
         plan.items.len(),
-        plan.stats.travel_length_mm,
-        plan.stats.travel_greedy_mm,
-        100.0 * (1.0 - plan.stats.travel_length_mm / plan.stats.travel_greedy_mm),
-        plan.stats.cut_length_mm,
-        plan.stats.pierces,
-        plan.stats.job_time_s
+        s.travel_length_mm,
+        s.travel_greedy_mm,
+        s.travel_lower_bound_mm,
+        s.travel_length_mm / s.travel_lower_bound_mm,
+        s.precedence_violations
     );
-    let mut g = c.benchmark_group("cut order");
+    let mut g = c.benchmark_group("cut plan");
     g.sample_size(10);
-    g.bench_function("plan 50 oscillators (laser, perforated folds)", |b| {
-        b.iter(|| {
-            plan_many(black_box(&refs), &laser)
-                .unwrap()
-                .stats
-                .travel_length_mm
-        })
-    });
+    g.warm_up_time(Duration::from_millis(500));
+    g.measurement_time(Duration::from_secs(3));
+    for n in [50usize, 100, 200, 500] {
+        let copies = grid(&sheet, n);
+        let refs: Vec<&Sheet> = copies.iter().collect();
+        let t = Instant::now();
+        let plan = plan_many(&refs, &laser).unwrap();
+        let s = &plan.stats;
+        eprintln!(
+            "{n} oscillators (grid), laser: {} paths in {:.3} s, travel {:.0} mm, {:.2} x the lower bound {:.0} mm, {} violations",
+            plan.items.len(),
+            t.elapsed().as_secs_f64(),
+            s.travel_length_mm,
+            s.travel_length_mm / s.travel_lower_bound_mm,
+            s.travel_lower_bound_mm,
+            s.precedence_violations
+        );
+        g.bench_with_input(
+            BenchmarkId::new("plan oscillators, laser", n),
+            &n,
+            |b, _| {
+                b.iter(|| {
+                    plan_many(black_box(&refs), &laser)
+                        .unwrap()
+                        .stats
+                        .travel_length_mm
+                })
+            },
+        );
+    }
     g.finish();
     let mut g = c.benchmark_group("panel");
     g.sample_size(10);
+    g.warm_up_time(Duration::from_millis(500));
+    g.measurement_time(Duration::from_secs(2));
     for n in [10usize, 20, 40, 80] {
         g.bench_with_input(
             BenchmarkId::new("place copies on 300x300", n),

@@ -95,6 +95,9 @@ struct SweepArgs {
     /// KEY=FROM:TO:STEP; give it twice for a 2-D grid.
     #[arg(long, required = true, value_name = "KEY=FROM:TO:STEP")]
     vary: Vec<String>,
+    /// Files to write: csv, json, svg (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "csv,json,svg")]
+    format: Vec<String>,
     /// Output folder.
     #[arg(short, long, default_value = "out")]
     output: PathBuf,
@@ -799,7 +802,17 @@ fn study(args: &DesignArgs) -> Result<(Source, cutfold::study::Study), Fail> {
 }
 
 fn run_sweep(args: &SweepArgs) -> Result<ExitCode, Fail> {
-    use cutfold::study::{sweep, Vary};
+    use cutfold::export::table::SweepFormat;
+    use cutfold::study::Vary;
+    let formats: Vec<SweepFormat> = args
+        .format
+        .iter()
+        .map(|f| {
+            SweepFormat::parse(f).ok_or_else(|| {
+                Fail::input(format!("--format: expected csv, json or svg, found {f:?}"))
+            })
+        })
+        .collect::<Result<_, _>>()?;
     if args.vary.len() > 2 {
         return Err(Fail::input("--vary: at most two (a 2-D grid)".into()));
     }
@@ -814,30 +827,20 @@ fn run_sweep(args: &SweepArgs) -> Result<ExitCode, Fail> {
     if total < 20_000 {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let rows = sweep(&st, &vary, &|n| bar.set_position(n as u64))
-        .map_err(|e| lib_fail(&source, &args.design.sets, e))?;
-    bar.finish_and_clear();
     let stem = format!("{}.sweep", st.design.design.name);
-    write(
-        &args.output,
-        &format!("{stem}.csv"),
-        export::table::csv(&vary, &rows).as_bytes(),
-    )?;
-    write(
-        &args.output,
-        &format!("{stem}.json"),
-        export::table::json(&vary, &rows).as_bytes(),
-    )?;
-    write(
-        &args.output,
-        &format!("{stem}.svg"),
-        cutfold::plot::sweep_svg(&vary, &rows).as_bytes(),
-    )?;
-    let osc: Vec<&cutfold::study::Row> = rows.iter().filter(|r| r.oscillates).collect();
-    println!("{} points, {} oscillate", rows.len(), osc.len());
-    if vary.len() == 1 && !osc.is_empty() {
-        let lo = osc.first().map(|r| r.values[0]).unwrap_or_default();
-        let hi = osc.last().map(|r| r.values[0]).unwrap_or_default();
+    let summary = export::table::write_sweep(&st, &vary, &args.output, &stem, &formats, &|n| {
+        bar.set_position(n as u64)
+    })
+    .map_err(|e| lib_fail(&source, &args.design.sets, e))?;
+    bar.finish_and_clear();
+    for f in &summary.files {
+        eprintln!("wrote {}", f.display());
+    }
+    println!(
+        "{} points, {} oscillate",
+        summary.points, summary.oscillating
+    );
+    if let (1, Some((lo, hi))) = (vary.len(), summary.oscillating_range) {
         println!("  oscillates for {} from {lo} to {hi}", vary[0].key);
     }
     Ok(ExitCode::SUCCESS)

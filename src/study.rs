@@ -387,33 +387,57 @@ pub struct Row {
     pub stall_margin_n_per_mm: Option<f64>,
 }
 
+/// Points evaluated per chunk of a streamed sweep: the chunk is spread over
+/// the cores, then handed on in order (memory stays at one chunk).
+pub const SWEEP_CHUNK: usize = 1 << 16;
+
 /// Runs a 1-D or 2-D sweep; `progress` is called with the number of points
-/// done, now and then.
+/// done, now and then. Holds every row: for large sweeps use
+/// [`sweep_chunks`].
 pub fn sweep(study: &Study, vary: &[Vary], progress: &dyn Fn(usize)) -> Result<Vec<Row>, Error> {
-    let dims: Vec<usize> = vary.iter().map(Vary::count).collect();
-    let total: usize = dims.iter().product();
-    let mut rows = Vec::with_capacity(total);
-    // Check both ends of every range up front, so a bad range fails at once
-    // instead of after a million points.
+    let mut rows = Vec::new();
+    sweep_chunks(study, vary, progress, &mut |chunk| {
+        rows.extend_from_slice(chunk);
+        Ok(())
+    })?;
+    Ok(rows)
+}
+
+/// Checks both ends of every range, so a bad range fails at once instead
+/// of after a million points (and before any file is opened).
+pub fn check_sweep(study: &Study, vary: &[Vary]) -> Result<(), Error> {
     for v in vary {
         for x in [v.from, v.value(v.count() - 1)] {
             study.evaluate(&[(v.key.clone(), x)], false)?;
         }
     }
+    Ok(())
+}
+
+/// Runs a 1-D or 2-D sweep and hands the rows to `sink` in order, a chunk
+/// of at most [`SWEEP_CHUNK`] rows at a time, as they are computed. Each
+/// chunk's points are evaluated on all cores (rayon); the rows and their
+/// order do not depend on the threads. Stops at the first error in point
+/// order (or the first the sink returns).
+pub fn sweep_chunks(
+    study: &Study,
+    vary: &[Vary],
+    progress: &dyn Fn(usize),
+    sink: &mut dyn FnMut(&[Row]) -> Result<(), Error>,
+) -> Result<(), Error> {
+    use rayon::prelude::*;
+    let dims: Vec<usize> = vary.iter().map(Vary::count).collect();
+    let total: usize = dims.iter().product();
+    check_sweep(study, vary)?;
     // Sweeps of the current alone reuse one set of inputs (the common case,
     // and the one that must reach millions of points in seconds).
     let current_only = vary.len() == 1 && path_of(&vary[0].key) == Path::Current;
-    let mut inp = study.built.inputs.clone();
-    for n in 0..total {
+    let point = |inp: &mut model::Inputs, n: usize| -> Result<Row, Error> {
         if current_only {
             let v = vary[0].value(n);
             check_value(&vary[0].key, v)?;
             inp.current_a = v;
-            rows.push(row(vec![v], &model::predict_with(&inp, false)));
-            if n % 4096 == 0 {
-                progress(n);
-            }
-            continue;
+            return Ok(row(vec![v], &model::predict_with(inp, false)));
         }
         let mut rest = n;
         let mut values = Vec::with_capacity(vary.len());
@@ -427,13 +451,22 @@ pub fn sweep(study: &Study, vary: &[Vary], progress: &dyn Fn(usize)) -> Result<V
         values.reverse();
         pairs.reverse();
         let p = study.evaluate(&pairs, false)?;
-        rows.push(row(values, &p));
-        if n % 4096 == 0 {
-            progress(n);
-        }
+        Ok(row(values, &p))
+    };
+    let mut done = 0;
+    while done < total {
+        let end = (done + SWEEP_CHUNK).min(total);
+        let results: Vec<Result<Row, Error>> = (done..end)
+            .into_par_iter()
+            .map_init(|| study.built.inputs.clone(), point)
+            .collect();
+        let rows: Vec<Row> = results.into_iter().collect::<Result<_, _>>()?;
+        sink(&rows)?;
+        done = end;
+        progress(done);
     }
     progress(total);
-    Ok(rows)
+    Ok(())
 }
 
 fn row(values: Vec<f64>, p: &Prediction) -> Row {

@@ -16,7 +16,6 @@ pub mod table;
 
 use crate::build::Built;
 use crate::error::Error;
-use crate::sheet::Layer;
 use kurbo::{Point, Rect};
 use std::path::{Path, PathBuf};
 
@@ -128,17 +127,8 @@ impl Options {
     }
 }
 
-/// Layers in document order: everything that marks the part (engrave,
-/// folds) before anything that frees it, inner cuts before the outline,
-/// information last.
-pub const DOCUMENT_ORDER: [Layer; 6] = [
-    Layer::Engrave,
-    Layer::FoldMountain,
-    Layer::FoldValley,
-    Layer::CutInner,
-    Layer::CutOuter,
-    Layer::Annotate,
-];
+/// Layers in document order (the cut plan's [`crate::fab::LAYER_ORDER`]).
+pub use crate::fab::LAYER_ORDER as DOCUMENT_ORDER;
 
 /// Writes `bytes` to `path` through a temporary file in the same folder
 /// and a rename, so a failed run never leaves a half-written file.

@@ -160,8 +160,14 @@ pub struct JobStats {
     pub engrave_length_mm: f64,
     /// Tool-up travel in the planned order, mm.
     pub travel_length_mm: f64,
-    /// Tool-up travel of a plain nearest-neighbour order, mm (baseline).
+    /// Tool-up travel of the nearest-neighbour tour under the same
+    /// precedence, before local search, mm (baseline).
     pub travel_greedy_mm: f64,
+    /// Lower bound on the tool-up travel of any order, mm: a minimum
+    /// spanning tree over the items' entry points and the start.
+    pub travel_lower_bound_mm: f64,
+    /// Items run after a closed cut contour that holds them (always 0).
+    pub precedence_violations: usize,
     /// Tool-down events for cuts through.
     pub pierces: usize,
     /// Closed cut contours.
@@ -173,7 +179,9 @@ pub struct JobStats {
 /// The cut plan: paths in the order the tool runs them.
 #[derive(Clone, Debug)]
 pub struct Plan {
-    /// Paths, grouped by layer in document order, each group in cut order.
+    /// Paths in the order the tool runs them: one tour over every part
+    /// that keeps the cut precedence (see [`order`]), then the paths not
+    /// made (folds drawn as lines) in [`LAYER_ORDER`].
     pub items: Vec<Item>,
     /// Text (not cut).
     pub labels: Vec<Label>,
@@ -346,147 +354,59 @@ pub fn plan_or_plain(sheet: &Sheet, profile: &Profile) -> Plan {
         })
 }
 
+/// Layers in document order: everything that marks the part (engrave,
+/// folds) before anything that frees it, inner cuts before the outline,
+/// information last. The cut plan lists items not made (folds drawn as
+/// lines) in this order after its tour; the exporters draw one group per
+/// layer in this order.
+pub const LAYER_ORDER: [Layer; 6] = [
+    Layer::Engrave,
+    Layer::FoldMountain,
+    Layer::FoldValley,
+    Layer::CutInner,
+    Layer::CutOuter,
+    Layer::Annotate,
+];
+
+/// The items of one sheet, its outlines cut as tab pieces, and its labels.
+type SheetItems = (Vec<Item>, Vec<order::TabGroup>, Vec<Label>);
+
 /// Builds one plan for several sheets already placed on one stock sheet.
 pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError> {
-    let half = profile.kerf_mm / 2.0;
+    use rayon::prelude::*;
+    // Sheets are independent: build their items on all cores, then join
+    // them in sheet order (the result does not depend on the threads).
+    let per_sheet: Vec<Result<SheetItems, FabError>> =
+        sheets.par_iter().map(|s| sheet_items(s, profile)).collect();
     let mut items: Vec<Item> = Vec::new();
+    let mut tabs: Vec<order::TabGroup> = Vec::new();
     let mut labels = Vec::new();
-    for sheet in sheets {
-        let loops = sheet.boundary_loops();
-        for c in &loops {
-            // Boundary loops run with the material on their left.
-            let what = if c.is_ccw() { "outline" } else { "opening" };
-            let layer = if c.is_ccw() {
-                Layer::CutOuter
-            } else {
-                Layer::CutInner
-            };
-            let part = sheet
-                .faces
-                .first()
-                .map(|f| f.part.clone())
-                .unwrap_or_default();
-            let moved = kerf::offset_right(c, half).map_err(|e| FabError {
-                part: part.clone(),
-                message: format!(
-                    "the {what} cannot take a kerf of {} mm: {e:?}",
-                    profile.kerf_mm
-                ),
-            })?;
-            let paths = if layer == Layer::CutOuter && profile.tabs > 0 {
-                with_tabs(&moved, profile.tabs as usize, profile.tab_mm)
-            } else {
-                vec![FabPath::closed(moved)]
-            };
-            for path in paths {
-                items.push(Item {
-                    layer,
-                    op: Op::Cut,
-                    path,
-                    part: part.clone(),
-                    what: what.into(),
-                    fold_deg: None,
-                });
+    for r in per_sheet {
+        let (its, tbs, lbs) = r?;
+        let base = items.len();
+        tabs.extend(tbs.into_iter().map(|mut g| {
+            for m in &mut g.members {
+                *m += base;
             }
-        }
-        for h in &sheet.holes {
-            // Holes are stored counter-clockwise; the material is outside,
-            // so run them clockwise and move right, into the hole.
-            let moved = kerf::offset_right(&h.contour.reversed(), half).map_err(|e| FabError {
-                part: h.part.clone(),
-                message: match e {
-                    kerf::OffsetError::Collapses { radius_mm } => format!(
-                        "hole `{}` ({:.2} mm across) is too small for a kerf of {} mm",
-                        h.name,
-                        2.0 * radius_mm,
-                        profile.kerf_mm
-                    ),
-                    kerf::OffsetError::Vanished => {
-                        format!("hole `{}` vanishes under the kerf", h.name)
-                    }
-                },
-            })?;
-            items.push(Item {
-                layer: Layer::CutInner,
-                op: Op::Cut,
-                path: FabPath::closed(moved),
-                part: h.part.clone(),
-                what: format!("hole:{}", h.name),
-                fold_deg: None,
-            });
-        }
-        let edges = sheet.classify_edges();
-        for (i, fold) in sheet.folds.iter().enumerate() {
-            if !edges.iter().any(|e| e.2 == EdgeKind::Fold(i)) {
-                continue;
-            }
-            let mountain = fold.angle_deg < 0.0;
-            let layer = if mountain {
-                Layer::FoldMountain
-            } else {
-                Layer::FoldValley
-            };
-            match profile.style(fold.angle_deg) {
-                FoldStyle::Line | FoldStyle::Score => items.push(Item {
-                    layer,
-                    op: if profile.style(fold.angle_deg) == FoldStyle::Score {
-                        Op::Score
-                    } else {
-                        Op::Info
-                    },
-                    path: FabPath::line(fold.a, fold.b),
-                    part: fold.part.clone(),
-                    what: "fold".into(),
-                    fold_deg: Some(fold.angle_deg),
-                }),
-                FoldStyle::Perforate => {
-                    for (a, b) in perforation(fold.a, fold.b, profile, mountain) {
-                        items.push(Item {
-                            layer,
-                            op: Op::Cut,
-                            path: FabPath::line(a, b),
-                            part: fold.part.clone(),
-                            what: "perforation".into(),
-                            fold_deg: Some(fold.angle_deg),
-                        });
-                    }
-                }
-            }
-        }
-        for m in &sheet.marks {
-            items.push(Item {
-                layer: Layer::Engrave,
-                op: Op::Engrave,
-                path: FabPath::closed(m.contour.clone()),
-                part: m.part.clone(),
-                what: format!("mark:{}", m.name),
-                fold_deg: None,
-            });
-            if profile.hatch_mm > 0.0 {
-                for (a, b) in hatch(&m.contour, profile.hatch_mm) {
-                    items.push(Item {
-                        layer: Layer::Engrave,
-                        op: Op::Engrave,
-                        path: FabPath::line(a, b),
-                        part: m.part.clone(),
-                        what: "hatch".into(),
-                        fold_deg: None,
-                    });
-                }
-            }
-        }
-        labels.extend(sheet.labels.iter().cloned());
+            g
+        }));
+        items.extend(its);
+        labels.extend(lbs);
     }
     let start = sheets
         .iter()
         .map(|s| s.bounding_box())
         .reduce(|a, b| a.union(b))
         .map_or(Point::ZERO, |r| Point::new(r.x0, r.y0));
-    let (items, travel, greedy) = order::order(items, start);
+    let ordered = order::order(items, &tabs, start, profile.marks_first);
+    let items = ordered.items;
+    let travel = ordered.travel_mm;
     let mut stats = JobStats {
         profile: profile.name.clone(),
         travel_length_mm: travel,
-        travel_greedy_mm: greedy,
+        travel_greedy_mm: ordered.greedy_mm,
+        travel_lower_bound_mm: ordered.lower_bound_mm,
+        precedence_violations: ordered.precedence_violations,
         ..JobStats::default()
     };
     let mut time = travel / profile.travel_mm_per_s;
@@ -518,4 +438,142 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
         labels,
         stats,
     })
+}
+
+/// The items of one sheet under a profile (see [`plan_many`]).
+fn sheet_items(sheet: &Sheet, profile: &Profile) -> Result<SheetItems, FabError> {
+    let half = profile.kerf_mm / 2.0;
+    let mut items: Vec<Item> = Vec::new();
+    let mut tabs: Vec<order::TabGroup> = Vec::new();
+    let loops = sheet.boundary_loops();
+    for c in &loops {
+        // Boundary loops run with the material on their left.
+        let what = if c.is_ccw() { "outline" } else { "opening" };
+        let layer = if c.is_ccw() {
+            Layer::CutOuter
+        } else {
+            Layer::CutInner
+        };
+        let part = sheet
+            .faces
+            .first()
+            .map(|f| f.part.clone())
+            .unwrap_or_default();
+        let moved = kerf::offset_right(c, half).map_err(|e| FabError {
+            part: part.clone(),
+            message: format!(
+                "the {what} cannot take a kerf of {} mm: {e:?}",
+                profile.kerf_mm
+            ),
+        })?;
+        let paths = if layer == Layer::CutOuter && profile.tabs > 0 {
+            with_tabs(&moved, profile.tabs as usize, profile.tab_mm)
+        } else {
+            vec![FabPath::closed(moved.clone())]
+        };
+        if paths.iter().any(|p| !p.closed) {
+            // Pieces of one outline: the planner treats them as one contour.
+            tabs.push(order::TabGroup {
+                members: (items.len()..items.len() + paths.len()).collect(),
+                contour: moved,
+            });
+        }
+        for path in paths {
+            items.push(Item {
+                layer,
+                op: Op::Cut,
+                path,
+                part: part.clone(),
+                what: what.into(),
+                fold_deg: None,
+            });
+        }
+    }
+    for h in &sheet.holes {
+        // Holes are stored counter-clockwise; the material is outside,
+        // so run them clockwise and move right, into the hole.
+        let moved = kerf::offset_right(&h.contour.reversed(), half).map_err(|e| FabError {
+            part: h.part.clone(),
+            message: match e {
+                kerf::OffsetError::Collapses { radius_mm } => format!(
+                    "hole `{}` ({:.2} mm across) is too small for a kerf of {} mm",
+                    h.name,
+                    2.0 * radius_mm,
+                    profile.kerf_mm
+                ),
+                kerf::OffsetError::Vanished => {
+                    format!("hole `{}` vanishes under the kerf", h.name)
+                }
+            },
+        })?;
+        items.push(Item {
+            layer: Layer::CutInner,
+            op: Op::Cut,
+            path: FabPath::closed(moved),
+            part: h.part.clone(),
+            what: format!("hole:{}", h.name),
+            fold_deg: None,
+        });
+    }
+    let edges = sheet.classify_edges();
+    for (i, fold) in sheet.folds.iter().enumerate() {
+        if !edges.iter().any(|e| e.2 == EdgeKind::Fold(i)) {
+            continue;
+        }
+        let mountain = fold.angle_deg < 0.0;
+        let layer = if mountain {
+            Layer::FoldMountain
+        } else {
+            Layer::FoldValley
+        };
+        match profile.style(fold.angle_deg) {
+            FoldStyle::Line | FoldStyle::Score => items.push(Item {
+                layer,
+                op: if profile.style(fold.angle_deg) == FoldStyle::Score {
+                    Op::Score
+                } else {
+                    Op::Info
+                },
+                path: FabPath::line(fold.a, fold.b),
+                part: fold.part.clone(),
+                what: "fold".into(),
+                fold_deg: Some(fold.angle_deg),
+            }),
+            FoldStyle::Perforate => {
+                for (a, b) in perforation(fold.a, fold.b, profile, mountain) {
+                    items.push(Item {
+                        layer,
+                        op: Op::Cut,
+                        path: FabPath::line(a, b),
+                        part: fold.part.clone(),
+                        what: "perforation".into(),
+                        fold_deg: Some(fold.angle_deg),
+                    });
+                }
+            }
+        }
+    }
+    for m in &sheet.marks {
+        items.push(Item {
+            layer: Layer::Engrave,
+            op: Op::Engrave,
+            path: FabPath::closed(m.contour.clone()),
+            part: m.part.clone(),
+            what: format!("mark:{}", m.name),
+            fold_deg: None,
+        });
+        if profile.hatch_mm > 0.0 {
+            for (a, b) in hatch(&m.contour, profile.hatch_mm) {
+                items.push(Item {
+                    layer: Layer::Engrave,
+                    op: Op::Engrave,
+                    path: FabPath::line(a, b),
+                    part: m.part.clone(),
+                    what: "hatch".into(),
+                    fold_deg: None,
+                });
+            }
+        }
+    }
+    Ok((items, tabs, sheet.labels.clone()))
 }

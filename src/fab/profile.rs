@@ -66,6 +66,10 @@ pub struct Profile {
     pub travel_mm_per_s: f64,
     /// Time per pierce (tool down), s.
     pub pierce_s: f64,
+    /// Run every engrave and score path before the first cut (otherwise
+    /// one tour over all paths, each item still before the closed cut
+    /// around it).
+    pub marks_first: bool,
 }
 
 impl Default for Profile {
@@ -90,6 +94,7 @@ impl Default for Profile {
             engrave_mm_per_s: 60.0,
             travel_mm_per_s: 200.0,
             pierce_s: 0.05,
+            marks_first: false,
         }
     }
 }
@@ -135,6 +140,9 @@ impl Profile {
                 engrave_mm_per_s: 10.0,
                 travel_mm_per_s: 100.0,
                 pierce_s: 0.2,
+                // A drag knife presses hard when it scores: do it while
+                // the film is still whole.
+                marks_first: true,
                 ..p
             },
             // A paper template to cut by hand: visible lines, dashed folds.
