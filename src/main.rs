@@ -215,8 +215,27 @@ struct PanelArgs {
     /// Clearance between parts and to the stock edge, mm.
     #[arg(long, default_value_t = 3.0)]
     clearance_mm: f64,
+    /// Placement: rect (bounding boxes, bin packing).
+    #[arg(long, default_value = "rect")]
+    nest: String,
+    /// Override a template value in every design, e.g. --set
+    /// supply.current_a=0.58 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+    /// Merge a constants fragment over every template (repeatable).
+    #[arg(long = "constants", value_name = "FILE")]
+    constants: Vec<String>,
     #[command(flatten)]
     fab: FabArgs,
+    /// Files per stock sheet, comma-separated: svg,dxf.
+    #[arg(long, value_delimiter = ',', default_value = "svg,dxf")]
+    format: Vec<String>,
+    /// DXF version: r2000 (default) or r12.
+    #[arg(long, default_value = "r2000")]
+    dxf_version: String,
+    /// Print the panel report (panel.json) to standard output.
+    #[arg(long)]
+    json: bool,
     /// Output folder.
     #[arg(short, long, default_value = "out")]
     output: PathBuf,
@@ -474,79 +493,75 @@ fn run_panel(args: &PanelArgs) -> Result<ExitCode, Fail> {
             args.clearance_mm
         )));
     }
+    let nest = cutfold::panel::Nest::parse(&args.nest)
+        .ok_or_else(|| Fail::input(format!("--nest: expected rect, found {:?}", args.nest)))?;
+    let formats: Vec<cutfold::panel::PanelFormat> = args
+        .format
+        .iter()
+        .map(|f| {
+            cutfold::panel::PanelFormat::parse(f)
+                .ok_or_else(|| Fail::input(format!("--format: expected svg or dxf, found {f:?}")))
+        })
+        .collect::<Result<_, _>>()?;
     let mut sheets = Vec::new();
     for t in &args.templates {
         let (_, built) = load(&DesignArgs {
             template: Some(t.clone()),
-            sets: Vec::new(),
-            constants: Vec::new(),
+            sets: args.sets.clone(),
+            constants: args.constants.clone(),
         })?;
         sheets.push(built.sheet);
     }
-    let panel =
-        cutfold::panel::place(&sheets, args.copies, stock_mm, args.clearance_mm).map_err(|m| {
-            Fail {
-                code: 1,
-                message: m,
-            }
-        })?;
-    let page = export::Page {
-        rect: kurbo::Rect::new(0.0, 0.0, stock_mm.0, stock_mm.1),
+    let opts = cutfold::panel::PanelOptions {
+        copies: args.copies,
+        stock_mm,
+        clearance_mm: args.clearance_mm,
+        nest,
+        profile: prof,
+        formats,
+        dxf_version: args
+            .dxf_version
+            .parse()
+            .map_err(|e: String| Fail::input(format!("--dxf-version: {e}")))?,
     };
-    let opts = export::Options {
-        profile: prof.clone(),
-        ..Default::default()
-    };
-    let mut total = cutfold::fab::JobStats::default();
-    for (k, st) in panel.stocks.iter().enumerate() {
-        let refs: Vec<&cutfold::sheet::Sheet> = st.sheets.iter().collect();
-        let plan = cutfold::fab::plan_many(&refs, &prof).map_err(|e| Fail {
-            code: 1,
-            message: e.to_string(),
-        })?;
-        let title = format!(
-            "panel {} of {} - cutfold {}",
-            k + 1,
-            panel.stocks.len(),
-            env!("CARGO_PKG_VERSION")
-        );
-        let meta = serde_json::json!({"stock": k + 1, "job": plan.stats}).to_string();
-        let svg = export::svg::render(&plan, page, &title, &meta, &opts);
-        write(
-            &args.output,
-            &format!("panel-{}.svg", k + 1),
-            svg.as_bytes(),
-        )?;
-        total.cut_length_mm += plan.stats.cut_length_mm;
-        total.travel_length_mm += plan.stats.travel_length_mm;
-        total.travel_greedy_mm += plan.stats.travel_greedy_mm;
-        total.pierces += plan.stats.pierces;
-        total.job_time_s += plan.stats.job_time_s;
+    let out = cutfold::panel::render(&sheets, &opts).map_err(|e| Fail {
+        code: 1,
+        message: e.to_string(),
+    })?;
+    for (name, bytes) in &out.files {
+        write(&args.output, name, bytes)?;
     }
-    let report = serde_json::json!({
-        "stock_mm": [stock_mm.0, stock_mm.1],
-        "stocks": panel.stocks.len(),
-        "copies": panel.placements.len(),
-        "utilisation": panel.utilisation,
-        "clearance_mm": args.clearance_mm,
-        "job": total,
-        "placements": panel.placements,
-    });
-    let text =
-        serde_json::to_string_pretty(&export::json::round(report)).unwrap_or_default() + "\n";
-    write(&args.output, "panel.json", text.as_bytes())?;
-    println!(
-        "{} copies on {} stock sheet(s) of {} × {} mm, utilisation {:.1} %, cut {:.0} mm, travel {:.0} mm, {} pierces, about {:.0} s",
-        panel.placements.len(),
-        panel.stocks.len(),
-        stock_mm.0,
-        stock_mm.1,
-        panel.utilisation * 100.0,
-        total.cut_length_mm,
-        total.travel_length_mm,
-        total.pierces,
-        total.job_time_s
-    );
+    for stale in cutfold::panel::stale_files(&args.output, out.report.stocks) {
+        std::fs::remove_file(&stale).map_err(|e| Fail {
+            code: 1,
+            message: format!("{}: cannot remove: {e}", stale.display()),
+        })?;
+        eprintln!(
+            "removed {} (from an earlier, larger panel)",
+            stale.display()
+        );
+    }
+    let r = &out.report;
+    if args.json {
+        if let Some((_, bytes)) = out.files.last() {
+            print!("{}", String::from_utf8_lossy(bytes));
+        }
+    } else {
+        println!(
+            "{} copies on {} stock sheet(s) of {} × {} mm (area bound {}), utilisation {:.1} %, cut {:.0} mm, travel {:.0} mm (lower bound {:.0} mm), {} pierces, about {:.0} s",
+            r.copies,
+            r.stocks,
+            stock_mm.0,
+            stock_mm.1,
+            r.area_bound_stocks,
+            r.utilisation * 100.0,
+            r.job.cut_length_mm,
+            r.job.travel_length_mm,
+            r.job.travel_lower_bound_mm,
+            r.job.pierces,
+            r.job.job_time_s
+        );
+    }
     Ok(ExitCode::SUCCESS)
 }
 

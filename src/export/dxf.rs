@@ -74,7 +74,11 @@ fn polyline(page: &Page, p: &FabPath) -> LwPolyline {
 
 /// Builds the R2000 drawing of a plan.
 pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
-    let page = Page::of(built);
+    drawing_on(Page::of(built), plan)
+}
+
+/// Builds the R2000 drawing of a plan on a given page (a panel's stock).
+pub fn drawing_on(page: Page, plan: &Plan) -> Drawing {
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R2000;
     d.header.default_drawing_units = Units::Millimeters;
@@ -136,13 +140,29 @@ pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
 
 /// The DXF file's bytes for a plan.
 pub fn plan_to_bytes(built: &Built, plan: &Plan, version: Version) -> Result<Vec<u8>, Error> {
+    page_to_bytes(
+        plan,
+        Page::of(built),
+        &format!("{}.dxf", built.design.design.name),
+        version,
+    )
+}
+
+/// The DXF file's bytes for a plan on a given page; `file` names it in
+/// errors.
+pub fn page_to_bytes(
+    plan: &Plan,
+    page: Page,
+    file: &str,
+    version: Version,
+) -> Result<Vec<u8>, Error> {
     if version == Version::R12 {
-        return Ok(r12(built, plan).into_bytes());
+        return Ok(r12_on(page, plan).into_bytes());
     }
-    let d = drawing(built, plan);
+    let d = drawing_on(page, plan);
     let mut out = Vec::new();
     d.save(&mut out).map_err(|e| Error::Write {
-        path: format!("{}.dxf", built.design.design.name),
+        path: file.to_string(),
         source: std::io::Error::other(e.to_string()),
     })?;
     let text = String::from_utf8_lossy(&out).to_string();
@@ -160,7 +180,11 @@ pub fn to_bytes(built: &Built, version: Version) -> Result<Vec<u8>, Error> {
 /// LWPOLYLINEs. R12 has no LWPOLYLINE, so contours are POLYLINE / VERTEX /
 /// SEQEND with bulges; no handles (`$HANDLING` 0), as R12 allows.
 pub fn r12(built: &Built, plan: &Plan) -> String {
-    let page = Page::of(built);
+    r12_on(Page::of(built), plan)
+}
+
+/// The R12 text of a plan on a given page.
+pub fn r12_on(page: Page, plan: &Plan) -> String {
     let mut o = String::new();
     let mut pair = |code: i32, v: &str| {
         o.push_str(&format!("{code:>3}\r\n{v}\r\n"));

@@ -176,6 +176,26 @@ pub struct JobStats {
     pub job_time_s: f64,
 }
 
+impl JobStats {
+    /// Adds another job's figures (a panel's sheets); the profile name is
+    /// kept, or taken from `other` when empty.
+    pub fn add(&mut self, other: &JobStats) {
+        if self.profile.is_empty() {
+            self.profile = other.profile.clone();
+        }
+        self.cut_length_mm += other.cut_length_mm;
+        self.score_length_mm += other.score_length_mm;
+        self.engrave_length_mm += other.engrave_length_mm;
+        self.travel_length_mm += other.travel_length_mm;
+        self.travel_greedy_mm += other.travel_greedy_mm;
+        self.travel_lower_bound_mm += other.travel_lower_bound_mm;
+        self.precedence_violations += other.precedence_violations;
+        self.pierces += other.pierces;
+        self.closed_contours += other.closed_contours;
+        self.job_time_s += other.job_time_s;
+    }
+}
+
 /// The cut plan: paths in the order the tool runs them.
 #[derive(Clone, Debug)]
 pub struct Plan {
