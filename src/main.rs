@@ -215,8 +215,9 @@ struct PanelArgs {
     /// Clearance between parts and to the stock edge, mm.
     #[arg(long, default_value_t = 3.0)]
     clearance_mm: f64,
-    /// Placement: rect (bounding boxes, bin packing).
-    #[arg(long, default_value = "rect")]
+    /// Placement: shape (by the outlines, quarter-turn rotations, into
+    /// cut-outs) or rect (bounding boxes, bin packing).
+    #[arg(long, default_value = "shape")]
     nest: String,
     /// Override a template value in every design, e.g. --set
     /// supply.current_a=0.58 (repeatable).
@@ -493,8 +494,12 @@ fn run_panel(args: &PanelArgs) -> Result<ExitCode, Fail> {
             args.clearance_mm
         )));
     }
-    let nest = cutfold::panel::Nest::parse(&args.nest)
-        .ok_or_else(|| Fail::input(format!("--nest: expected rect, found {:?}", args.nest)))?;
+    let nest = cutfold::panel::Nest::parse(&args.nest).ok_or_else(|| {
+        Fail::input(format!(
+            "--nest: expected shape or rect, found {:?}",
+            args.nest
+        ))
+    })?;
     let formats: Vec<cutfold::panel::PanelFormat> = args
         .format
         .iter()

@@ -98,7 +98,7 @@ fn a_smaller_panel_removes_the_sheets_of_a_larger_one() {
             .output()
             .unwrap()
     };
-    assert!(run("10", &[]).status.success());
+    assert!(run("10", &["--nest", "rect"]).status.success());
     assert!(dir.path().join("o/panel-3.svg").exists());
     assert!(dir.path().join("o/panel-3.dxf").exists());
     let o = run(
@@ -168,4 +168,57 @@ fn fifty_oscillators_are_one_tour_that_keeps_the_cut_precedence() {
     assert!(s.travel_lower_bound_mm > 4_000.0);
     assert!(s.travel_length_mm >= s.travel_lower_bound_mm);
     assert!(s.travel_length_mm <= s.travel_greedy_mm);
+}
+
+#[test]
+fn shapes_nest_ten_oscillators_on_two_sheets_with_the_clearance_kept() {
+    let b = common::reference(&[]);
+    let panel =
+        cutfold::panel::place_shapes(std::slice::from_ref(&b.sheet), 10, (300.0, 300.0), 3.0)
+            .unwrap();
+    assert_eq!(panel.placements.len(), 10);
+    // Bounding boxes took three sheets.
+    assert_eq!(panel.stocks.len(), 2);
+    assert!(panel.placements.iter().any(|p| p.rotation_deg != 0));
+    for st in &panel.stocks {
+        let outlines: Vec<Vec<kurbo::Point>> = st
+            .sheets
+            .iter()
+            .map(|s| {
+                let bb = s.bounding_box();
+                assert!(
+                    bb.x0 >= 3.0 - 1e-6
+                        && bb.y0 >= 3.0 - 1e-6
+                        && bb.x1 <= 297.0 + 1e-6
+                        && bb.y1 <= 297.0 + 1e-6,
+                    "{bb:?} is closer than 3 mm to the stock edge"
+                );
+                s.boundary_loops()
+                    .iter()
+                    .flat_map(|c| c.flatten(0.05))
+                    .collect()
+            })
+            .collect();
+        for a in 0..outlines.len() {
+            for b in a + 1..outlines.len() {
+                let d = outlines[a]
+                    .iter()
+                    .flat_map(|p| {
+                        let q = &outlines[b];
+                        (0..q.len()).map(move |k| {
+                            cutfold::geom::point_segment_distance(*p, q[k], q[(k + 1) % q.len()])
+                        })
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!(d >= 3.0 - 1e-6, "copies {a} and {b} are {d} mm apart");
+            }
+        }
+    }
+    // The report gives the area bound and the utilisation.
+    let mut o = opts(10, "plain");
+    o.nest = Nest::Shape;
+    let out = render(std::slice::from_ref(&b.sheet), &o).unwrap();
+    assert_eq!(out.report.stocks, 2);
+    assert_eq!(out.report.area_bound_stocks, 1);
+    assert!(out.report.utilisation > 0.35, "{}", out.report.utilisation);
 }
