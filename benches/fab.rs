@@ -88,6 +88,17 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.warm_up_time(Duration::from_millis(500));
     g.measurement_time(Duration::from_secs(2));
+    for n in [10usize, 20] {
+        let t = Instant::now();
+        let p = cutfold::panel::place_shapes(std::slice::from_ref(&sheet), n, (300.0, 300.0), 3.0)
+            .unwrap();
+        eprintln!(
+            "{n} oscillators on 300 x 300 by shape: {} sheets, utilisation {:.1} %, in {:.3} s",
+            p.stocks.len(),
+            100.0 * p.utilisation,
+            t.elapsed().as_secs_f64()
+        );
+    }
     for n in [10usize, 20, 40, 80] {
         g.bench_with_input(
             BenchmarkId::new("place copies on 300x300", n),

@@ -9,6 +9,9 @@ use cutfold::fab::{Op, Profile};
 use cutfold::panel::{render, Nest, PanelFormat, PanelOptions};
 use std::process::Command;
 
+/// One figure of a job's statistics.
+type Field = fn(&cutfold::fab::JobStats) -> f64;
+
 fn opts(copies: usize, profile: &str) -> PanelOptions {
     PanelOptions {
         copies,
@@ -63,7 +66,7 @@ fn panel_totals_are_the_sums_over_its_sheets() {
         r.sheets.iter().map(|s| s.job.pierces).sum::<usize>()
     );
     assert_eq!(r.job.precedence_violations, 0);
-    let fields: [(&str, fn(&cutfold::fab::JobStats) -> f64); 5] = [
+    let fields: [(&str, Field); 5] = [
         ("cut", |j| j.cut_length_mm),
         ("engrave", |j| j.engrave_length_mm),
         ("travel", |j| j.travel_length_mm),

@@ -521,7 +521,7 @@ mod tests {
     #[test]
     fn numbers_read_as_the_standard_formatter_writes_them() {
         let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        let mut check = |v: f64| {
+        let check = |v: f64| {
             let mut s = String::new();
             num(&mut s, v);
             assert_eq!(s, format!("{v}"), "{v:e}");

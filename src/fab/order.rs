@@ -19,7 +19,10 @@
 //! re-picked between its neighbours. A level runs from the head towards
 //! the next unit of the level above, so a part's contents end near where
 //! the tour goes next; the contour itself is entered at its vertex that
-//! costs least between the last content item and that target. Moves only
+//! costs least between the last content item and that target. The parts
+//! of a level are ordered inside in parallel (rayon), each from the outline
+//! vertex of the part before it nearest to where it starts; the result does
+//! not depend on the threads. Moves only
 //! reorder units of one level, so precedence holds by construction (and is
 //! counted again at the end). Closed contours enter and leave at the same
 //! vertex; open paths may run either way. Paths are oriented once, at the
@@ -66,12 +69,10 @@ pub struct Ordered {
 
 /// Neighbours per unit in the local search.
 const NEIGHBOURS: usize = 8;
-/// Levels up to this many units try every pair, not just neighbours.
-const FULL_SEARCH: usize = 160;
 /// Longest run an Or-opt move carries (a perforated fold's dashes).
 const OR_RUN: usize = 8;
 /// Improvement rounds per level at most.
-const ROUNDS: usize = 8;
+const ROUNDS: usize = 4;
 /// Smallest accepted gain, mm.
 const GAIN_MM: f64 = 1e-9;
 
@@ -351,8 +352,7 @@ impl Planner<'_> {
             .map(|(i, u)| Pt::new(arr(self.rep(u)), i))
             .collect();
         let tree = RTree::bulk_load(reps.clone());
-        // Small levels (one part's contents) search every pair.
-        let k = if n <= FULL_SEARCH { n - 1 } else { NEIGHBOURS };
+        let k = NEIGHBOURS.min(n - 1);
         let nbrs: Vec<Vec<usize>> = reps
             .iter()
             .map(|r| {
@@ -572,37 +572,67 @@ impl Planner<'_> {
             via: &via,
             to: target,
         };
-        let mut seq = self.nearest_neighbour(units.clone(), *head);
+        let mut seq = self.nearest_neighbour(units, *head);
         if search {
             self.improve(&mut seq, *head, &end);
-            // Small levels also try the tour built backwards from where
-            // they end, and keep the shorter.
-            if let (Some(t), true) = (target, (2..=FULL_SEARCH).contains(&seq.len())) {
-                let mut back = self.nearest_neighbour(units, t);
-                back.reverse();
-                for u in &mut back {
-                    self.flip(u);
-                }
-                self.improve(&mut back, *head, &end);
-                if self.travel(&back, *head, &end) < self.travel(&seq, *head, &end) - GAIN_MM {
-                    seq = back;
-                }
-            }
         }
-        for k in 0..seq.len() {
+        // Blocks are ordered inside independently: each from where the
+        // unit before it leaves (its end, for a block) to where the next
+        // one starts, on all cores; the pieces join in tour order.
+        let blocks = seq
+            .iter()
+            .filter(|u| matches!(u, Unit::Block { .. }))
+            .count();
+        let expand = |k: usize, from: Point| -> (Vec<(usize, usize)>, Point) {
+            let mut local = Vec::new();
+            let mut h = from;
             match seq[k] {
                 Unit::Node { node, e } => {
-                    out.push((node, e));
-                    *head = self.exit(&seq[k]);
+                    local.push((node, e));
+                    h = self.exit(&seq[k]);
                 }
                 Unit::Block { cont, .. } => {
-                    // End this block's work where the next unit starts.
                     let next = seq.get(k + 1).map(|u| self.entry(u)).or(target);
                     let c = &self.conts[cont];
                     self.level(
-                        &c.leaves, &c.inner, &c.members, phase, head, next, search, out,
+                        &c.leaves, &c.inner, &c.members, phase, &mut h, next, search, &mut local,
                     );
                 }
+            }
+            (local, h)
+        };
+        if blocks >= 2 {
+            use rayon::prelude::*;
+            let parts: Vec<(Vec<(usize, usize)>, Point)> = (0..seq.len())
+                .into_par_iter()
+                .map(|k| {
+                    // A block before this one leaves through its outline,
+                    // at about the vertex nearest to where this one starts.
+                    let from = match k.checked_sub(1).map(|p| seq[p]) {
+                        None => *head,
+                        Some(Unit::Block { cont, .. }) => {
+                            let to = self.entry(&seq[k]);
+                            self.conts[cont]
+                                .members
+                                .iter()
+                                .flat_map(|&m| self.nodes[m].pts.iter().copied())
+                                .min_by(|a, b| a.distance(to).total_cmp(&b.distance(to)))
+                                .unwrap_or_else(|| self.exit(&seq[k - 1]))
+                        }
+                        Some(u) => self.exit(&u),
+                    };
+                    expand(k, from)
+                })
+                .collect();
+            for (local, h) in parts {
+                out.extend(local);
+                *head = h;
+            }
+        } else {
+            for k in 0..seq.len() {
+                let (local, h) = expand(k, *head);
+                out.extend(local);
+                *head = h;
             }
         }
         if members.is_empty() {
@@ -780,11 +810,9 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
     for (c, p) in conts.iter_mut().zip(cont_parents) {
         c.parent = p;
     }
-    for k in 0..nodes.len() {
-        if nodes[k].member_of.is_none() {
-            if let Some(p) = nodes[k].parent {
-                conts[p].leaves.push(k);
-            }
+    for (k, n) in nodes.iter().enumerate() {
+        if let (None, Some(p)) = (n.member_of, n.parent) {
+            conts[p].leaves.push(k);
         }
     }
     for k in 0..conts.len() {
