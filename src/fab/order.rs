@@ -849,11 +849,28 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
                 &mut out,
             );
         }
-        let seq: Vec<Unit> = out
+        let mut seq: Vec<Unit> = out
             .iter()
             .map(|&(node, e)| Unit::Node { node, e })
             .collect();
-        let t = planner.travel(&seq, start, &End { via: &[], to: None });
+        let free = End { via: &[], to: None };
+        if search {
+            // Parts were ordered from estimated starts: re-pick the entry
+            // vertices along the joined tour (a linear pass).
+            for _ in 0..2 {
+                if !planner.repick(&mut seq, start, &free) {
+                    break;
+                }
+            }
+        }
+        let t = planner.travel(&seq, start, &free);
+        let out = seq
+            .iter()
+            .map(|u| match *u {
+                Unit::Node { node, e } => (node, e),
+                Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
+            })
+            .collect();
         (out, t)
     };
     let (greedy, greedy_mm) = run(false);
