@@ -207,6 +207,9 @@ pub struct SweepArgs {
         allow_hyphen_values = true
     )]
     pub vary: Vec<String>,
+    /// Files to write: csv, json, svg (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "csv,json,svg")]
+    pub format: Vec<String>,
     /// Output folder.
     #[arg(short, long, default_value = "out")]
     pub output: PathBuf,
@@ -299,6 +302,16 @@ pub struct PanelArgs {
     /// Clearance between parts and to the stock edge, mm.
     #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
     pub clearance_mm: f64,
+    /// Placement: shape (by the outlines, quarter-turn rotations, into
+    /// cut-outs) or rect (bounding boxes, bin packing).
+    #[arg(long, default_value = "shape")]
+    pub nest: String,
+    /// Files per stock sheet, comma-separated: svg,dxf.
+    #[arg(long, value_delimiter = ',', default_value = "svg,dxf")]
+    pub format: Vec<String>,
+    /// DXF version: r2000 (default) or r12.
+    #[arg(long, default_value = "r2000")]
+    pub dxf_version: DxfVersion,
     #[command(flatten)]
     #[allow(missing_docs)]
     pub fab: FabArgs,

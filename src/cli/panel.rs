@@ -1,10 +1,11 @@
 //! `cutfold panel`: copies of designs on stock sheets.
 
 use super::args::{DesignArgs, PanelArgs};
-use super::{exit, load, print_json, profile, stock, write, Fail};
-use cutfold::export;
+use super::{exit, load, profile, stock, write, Fail};
+use cutfold::panel::{Nest, PanelFormat, PanelOptions};
 
-/// Places, plans and writes one SVG per stock sheet and panel.json.
+/// Places, plans and writes the sheets and panel.json; removes the sheets
+/// of an earlier, larger panel.
 pub fn run(args: &PanelArgs) -> Result<u8, Fail> {
     let prof = profile(&args.fab)?;
     let stock_mm = stock(Some(&args.stock))?.unwrap_or((300.0, 300.0));
@@ -20,6 +21,20 @@ pub fn run(args: &PanelArgs) -> Result<u8, Fail> {
             args.clearance_mm
         )));
     }
+    let nest = Nest::parse(&args.nest).ok_or_else(|| {
+        Fail::input(format!(
+            "--nest: expected shape or rect, found {:?}",
+            args.nest
+        ))
+    })?;
+    let formats: Vec<PanelFormat> = args
+        .format
+        .iter()
+        .map(|f| {
+            PanelFormat::parse(f)
+                .ok_or_else(|| Fail::input(format!("--format: expected svg or dxf, found {f:?}")))
+        })
+        .collect::<Result<_, _>>()?;
     let templates: Vec<Option<String>> = if args.templates.is_empty() {
         vec![None]
     } else {
@@ -43,61 +58,46 @@ pub fn run(args: &PanelArgs) -> Result<u8, Fail> {
         })?;
         sheets.push(built.sheet);
     }
-    let panel = cutfold::panel::place(&sheets, args.copies, stock_mm, args.clearance_mm)
-        .map_err(Fail::design)?;
-    let page = export::Page {
-        rect: kurbo::Rect::new(0.0, 0.0, stock_mm.0, stock_mm.1),
+    let opts = PanelOptions {
+        copies: args.copies,
+        stock_mm,
+        clearance_mm: args.clearance_mm,
+        nest,
+        profile: prof,
+        formats,
+        dxf_version: args.dxf_version,
     };
-    let opts = export::Options {
-        profile: prof.clone(),
-        ..Default::default()
-    };
-    let mut total = cutfold::fab::JobStats::default();
-    let mut files = Vec::new();
-    for (k, st) in panel.stocks.iter().enumerate() {
-        let refs: Vec<&cutfold::sheet::Sheet> = st.sheets.iter().collect();
-        let plan = cutfold::fab::plan_many(&refs, &prof).map_err(Fail::design)?;
-        let title = format!(
-            "panel {} of {} - cutfold {}",
-            k + 1,
-            panel.stocks.len(),
-            env!("CARGO_PKG_VERSION")
-        );
-        let meta = serde_json::json!({"stock": k + 1, "job": plan.stats}).to_string();
-        let svg = export::svg::render(&plan, page, &title, &meta, &opts);
-        let name = format!("panel-{}.svg", k + 1);
-        write(&args.output, &name, svg.as_bytes())?;
-        files.push(name);
-        total += &plan.stats;
+    let out = cutfold::panel::render(&sheets, &opts).map_err(Fail::design)?;
+    for (name, bytes) in &out.files {
+        write(&args.output, name, bytes)?;
     }
-    let report = serde_json::json!({
-        "stock_mm": [stock_mm.0, stock_mm.1],
-        "stocks": panel.stocks.len(),
-        "copies": panel.placements.len(),
-        "utilisation": panel.utilisation,
-        "clearance_mm": args.clearance_mm,
-        "job": total,
-        "placements": panel.placements,
-        "files": files,
-    });
-    let text = serde_json::to_string_pretty(&export::json::round(report.clone()))
-        .unwrap_or_default()
-        + "\n";
-    write(&args.output, "panel.json", text.as_bytes())?;
+    for stale in cutfold::panel::stale_files(&args.output, out.report.stocks) {
+        std::fs::remove_file(&stale)
+            .map_err(|e| Fail::design(format!("{}: cannot remove: {e}", stale.display())))?;
+        eprintln!(
+            "removed {} (from an earlier, larger panel)",
+            stale.display()
+        );
+    }
+    let r = &out.report;
     if args.json {
-        print_json(report);
+        if let Some((_, bytes)) = out.files.last() {
+            print!("{}", String::from_utf8_lossy(bytes));
+        }
     } else {
         println!(
-            "{} copies on {} stock sheet(s) of {} × {} mm, utilisation {:.1} %, cut {:.0} mm, travel {:.0} mm, {} pierces, about {:.0} s",
-            panel.placements.len(),
-            panel.stocks.len(),
+            "{} copies on {} stock sheet(s) of {} × {} mm (area bound {}), utilisation {:.1} %, cut {:.0} mm, travel {:.0} mm (lower bound {:.0} mm), {} pierces, about {:.0} s",
+            r.copies,
+            r.stocks,
             stock_mm.0,
             stock_mm.1,
-            panel.utilisation * 100.0,
-            total.cut_length_mm,
-            total.travel_length_mm,
-            total.pierces,
-            total.job_time_s
+            r.area_bound_stocks,
+            r.utilisation * 100.0,
+            r.job.cut_length_mm,
+            r.job.travel_length_mm,
+            r.job.travel_lower_bound_mm,
+            r.job.pierces,
+            r.job.job_time_s
         );
     }
     Ok(exit::OK)

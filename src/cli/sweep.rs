@@ -1,11 +1,12 @@
-//! `cutfold sweep`: one or two parameters over a grid.
+//! `cutfold sweep`: one or two parameters over a grid, streamed to disk.
 
 use super::args::SweepArgs;
-use super::{exit, print_json, study, write, Fail};
-use cutfold::study::table;
-use cutfold::study::{sweep, Row, Vary};
+use super::{exit, print_json, study, Fail};
+use cutfold::study::table::{write_sweep, SweepFormat};
+use cutfold::study::Vary;
 
-/// Sweeps, writes CSV, JSON and the plot, and prints the oscillating range.
+/// Sweeps, writes the requested tables and plot as the rows come, and
+/// prints the oscillating range.
 pub fn run(args: &SweepArgs) -> Result<u8, Fail> {
     if args.vary.len() > 2 {
         return Err(Fail::input("--vary: at most two (a 2-D grid)"));
@@ -15,59 +16,52 @@ pub fn run(args: &SweepArgs) -> Result<u8, Fail> {
         .iter()
         .map(|v| Vary::parse(v).map_err(Fail::input))
         .collect::<Result<_, _>>()?;
-    let (origins, st) = study(&args.design)?;
-    let total =
-        cutfold::study::sweep_points(&vary).map_err(|e| Fail::from_error(&origins.origins(), e))?;
+    let formats: Vec<SweepFormat> = args
+        .format
+        .iter()
+        .map(|f| {
+            SweepFormat::parse(f).ok_or_else(|| {
+                Fail::input(format!("--format: expected csv, json or svg, found {f:?}"))
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let (given, st) = study(&args.design)?;
+    let origins = given.origins();
+    let total = cutfold::study::sweep_points(&vary).map_err(|e| Fail::from_error(&origins, e))?;
     let bar = indicatif::ProgressBar::new(total as u64);
     if total < 20_000 {
         bar.set_draw_target(indicatif::ProgressDrawTarget::hidden());
     }
-    let rows = sweep(&st, &vary, &|n| bar.set_position(n as u64))
-        .map_err(|e| Fail::from_error(&origins.origins(), e))?;
-    bar.finish_and_clear();
     let stem = format!("{}.sweep", st.design.design.name);
-    write(
+    let summary = write_sweep(
+        &st,
+        &vary,
         &args.output,
-        &format!("{stem}.csv"),
-        table::csv(&vary, &rows).as_bytes(),
-    )?;
-    write(
-        &args.output,
-        &format!("{stem}.json"),
-        table::json(&vary, &rows).as_bytes(),
-    )?;
-    write(
-        &args.output,
-        &format!("{stem}.svg"),
-        cutfold::plot::sweep_svg(&vary, &rows).as_bytes(),
-    )?;
-    let osc: Vec<&Row> = rows.iter().filter(|r| r.oscillates).collect();
-    let range = (vary.len() == 1 && !osc.is_empty()).then(|| {
-        let lo = osc.first().map(|r| r.values[0]).unwrap_or_default();
-        let hi = osc.last().map(|r| r.values[0]).unwrap_or_default();
-        (lo, hi)
-    });
-    let files: Vec<String> = ["csv", "json", "svg"]
-        .iter()
-        .map(|e| {
-            args.output
-                .join(format!("{stem}.{e}"))
-                .display()
-                .to_string()
-        })
-        .collect();
+        &stem,
+        &formats,
+        &|n| bar.set_position(n as u64),
+        &cutfold::plot::sweep_svg,
+    )
+    .map_err(|e| Fail::from_error(&origins, e))?;
+    bar.finish_and_clear();
+    for f in &summary.files {
+        eprintln!("wrote {}", f.display());
+    }
     if args.json {
         print_json(serde_json::json!({
             "design": st.design.design.name,
             "vary": vary.iter().map(|v| &v.key).collect::<Vec<_>>(),
-            "points": rows.len(),
-            "oscillating_points": osc.len(),
-            "oscillating_range": range.map(|(lo, hi)| [lo, hi]),
-            "files": files,
+            "points": summary.points,
+            "oscillating_points": summary.oscillating,
+            "oscillating_range": summary.oscillating_range.map(|(lo, hi)| [lo, hi]),
+            "files": summary.files.iter().map(|f| f.display().to_string()).collect::<Vec<_>>(),
         }));
     } else {
-        println!("{} points, {} oscillate", rows.len(), osc.len());
-        if let Some((lo, hi)) = range {
+        println!(
+            "{} points, {} oscillate",
+            summary.points, summary.oscillating
+        );
+        if let (1, Some((lo, hi))) = (vary.len(), summary.oscillating_range) {
             println!("  oscillates for {} from {lo} to {hi}", vary[0].key);
         }
     }

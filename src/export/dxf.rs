@@ -108,7 +108,13 @@ pub fn drawing(built: &Built, plan: &Plan) -> Drawing {
 /// Builds the R2000 drawing of a plan with arcs drawn as `curves` says.
 #[must_use]
 pub fn drawing_with(built: &Built, plan: &Plan, curves: Curves) -> Drawing {
-    let page = Page::of(built);
+    drawing_on(Page::of(built), plan, curves)
+}
+
+/// Builds the R2000 drawing of a plan on a given page (a panel's stock),
+/// arcs drawn as `curves` says.
+#[must_use]
+pub fn drawing_on(page: Page, plan: &Plan, curves: Curves) -> Drawing {
     let mut d = Drawing::new();
     d.header.version = AcadVersion::R2000;
     d.header.default_drawing_units = Units::Millimeters;
@@ -185,13 +191,31 @@ pub fn plan_to_bytes_with(
     version: Version,
     curves: Curves,
 ) -> Result<Vec<u8>, Error> {
+    page_to_bytes(
+        plan,
+        Page::of(built),
+        &format!("{}.dxf", built.design.design.name),
+        version,
+        curves,
+    )
+}
+
+/// The DXF file's bytes for a plan on a given page; `file` names it in
+/// errors.
+pub fn page_to_bytes(
+    plan: &Plan,
+    page: Page,
+    file: &str,
+    version: Version,
+    curves: Curves,
+) -> Result<Vec<u8>, Error> {
     if version == Version::R12 {
-        return Ok(r12_with(built, plan, curves).into_bytes());
+        return Ok(r12_on(page, plan, curves).into_bytes());
     }
-    let d = drawing_with(built, plan, curves);
+    let d = drawing_on(page, plan, curves);
     let mut out = Vec::new();
     d.save(&mut out).map_err(|e| Error::Write {
-        path: format!("{}.dxf", built.design.design.name),
+        path: file.to_string(),
         source: std::io::Error::other(e.to_string()),
     })?;
     let text = String::from_utf8_lossy(&out).to_string();
@@ -273,7 +297,12 @@ pub fn r12(built: &Built, plan: &Plan) -> String {
 /// CIRCLE entities. No handles (`$HANDLING` 0), as R12 allows.
 #[must_use]
 pub fn r12_with(built: &Built, plan: &Plan, curves: Curves) -> String {
-    let page = Page::of(built);
+    r12_on(Page::of(built), plan, curves)
+}
+
+/// The R12 text of a plan on a given page.
+#[must_use]
+pub fn r12_on(page: Page, plan: &Plan, curves: Curves) -> String {
     let mut o = String::new();
     let mut pair = |code: i32, v: &str| {
         o.push_str(&format!("{code:>3}\r\n{v}\r\n"));

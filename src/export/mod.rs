@@ -117,8 +117,7 @@ impl Options {
     }
 }
 
-/// Layers in document order: the cut plan's order (see
-/// [`crate::fab::LAYER_ORDER`]).
+/// Layers in document order (the cut plan's [`crate::fab::LAYER_ORDER`]).
 pub use crate::fab::LAYER_ORDER as DOCUMENT_ORDER;
 
 /// An output format of a build.

@@ -28,7 +28,9 @@ fn everything_inside_an_outline_is_cut_before_it() {
             .collect();
         assert!(!outlines.is_empty());
         for (k, it) in p.items.iter().enumerate() {
-            if it.what == What::Outline {
+            // Lines the tool does not make (a plain profile's folds) are
+            // drawn, not cut: no order applies to them.
+            if it.what == What::Outline || it.op == Op::Info {
                 continue;
             }
             let mid = it.path.start();
