@@ -26,6 +26,7 @@ pub mod export;
 pub mod fab;
 pub mod folded;
 pub mod geom;
+pub mod mechanics;
 pub mod model;
 pub mod panel;
 pub mod plot;
