@@ -33,8 +33,17 @@ pub struct ActuatorSpan {
     pub from: String,
     /// Site at the contact end.
     pub to: String,
-    /// Distance between the anchors in the folded state, mm.
+    /// Distance between the anchors in the folded state with the beam in
+    /// the rest state that makes this actuator taut, mm.
     pub length_mm: f64,
+    /// Length tied between the knots, mm (`actuator.length_mm` unless
+    /// `actuator.tie_length_mm` says otherwise).
+    pub tie_length_mm: f64,
+    /// Anchor distance minus tied length, mm (positive: stretched).
+    pub stretch_mm: f64,
+    /// Tension at rest from that stretch, −k × stretch, N (0 when the
+    /// actuator is tied to the anchor distance).
+    pub preload_n: f64,
 }
 
 /// Quantities read off the folded sheet.
@@ -71,6 +80,10 @@ pub struct Built {
     pub inputs: Inputs,
     /// Model output.
     pub prediction: Prediction,
+    /// Does the folded sheet hold: frame, posts, clamps.
+    pub mechanics: crate::mechanics::Mechanics,
+    /// Assembly findings: parts through slots, symmetry.
+    pub assembly: Vec<crate::fab::drc::Finding>,
 }
 
 enum Kind {
@@ -133,17 +146,26 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         actuator_length_mm: [a.length_mm, a.second_length_mm.unwrap_or(a.length_mm)],
         thickness_mm: design.material.thickness_mm,
         actuator_height_mm: frame.centre_height_mm(),
+        rest_rise_mm: design
+            .beam
+            .w_rise_mm
+            .map(|w| -w)
+            .unwrap_or_else(|| frame.rest_rise_mm()),
     };
     let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
     let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
     let mut anchors: Vec<(String, ActuatorAnchors)> = Vec::new();
     let mut led = [0usize; 2];
+    let mut posts: Vec<(String, crate::mechanics::PostStructure)> = Vec::new();
     // The frame first: the other parts' ranges depend on it.
     kinds.sort_by_key(|(n, _)| *n != frame_name);
     for (name, kind) in &kinds {
         let (json, checked) = match kind {
             Kind::Frame(p) => make(p, &ctx),
-            Kind::Contact(p) => make(p, &ctx),
+            Kind::Contact(p) => {
+                posts.push((name.clone(), p.structure()));
+                make(p, &ctx)
+            }
             Kind::Anchors(p) => {
                 anchors.push((name.clone(), p.clone()));
                 make(p, &ctx)
@@ -209,29 +231,44 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let clamp = clamp_geometry(&sheet, &folded, &frame_name, &frame)?;
     let centre_site = format!("{frame_name}.centre");
     let site3 = |name: &str| -> Result<DVec3, BuildError> {
-        // The folded net holds the beam straight and unbuckled; once clamped
-        // its centre sits midway between the clamps, on the clamp line.
-        if name == centre_site {
-            return Ok(clamp.root + clamp.dir * (clamp.span_mm / 2.0));
-        }
         let s = sheet
             .site(name)
             .ok_or_else(|| BuildError::UnknownSite(name.to_string()))?;
         Ok(folded.point(s.face, s.at))
     };
+    // The folded net holds the beam straight; once clamped and buckled its
+    // centre sits midway between the clamps, off the clamp line by the
+    // rise. An actuator is tied in the rest state that makes it taut: the
+    // arch bowed away from its contact.
+    let mid = clamp.root + clamp.dir * (clamp.span_mm / 2.0);
+    let at_rest = |other: DVec3| -> DVec3 {
+        let side = clamp.normal.dot(other - mid).signum();
+        mid - clamp.normal * (side * ctx.rest_rise_mm)
+    };
+    let tie_lengths = [
+        a.tie_length_mm.unwrap_or(ctx.actuator_length_mm[0]),
+        a.second_tie_length_mm
+            .or(a.tie_length_mm.filter(|_| a.second_length_mm.is_none()))
+            .unwrap_or(ctx.actuator_length_mm[1]),
+    ];
     let mut actuators = Vec::new();
-    for [from, to] in &spans {
-        let d = site3(from)?.distance(site3(to)?);
+    for (k, [from, to]) in spans.iter().enumerate() {
+        let (p, q) = (site3(from)?, site3(to)?);
+        let (p, q) = match (from == &centre_site, to == &centre_site) {
+            (true, _) => (at_rest(q), q),
+            (_, true) => (p, at_rest(p)),
+            _ => (p, q),
+        };
+        let d = p.distance(q);
+        let tie = tie_lengths[k.min(1)];
+        let k_n_per_mm = a.stiffness_n_per_mm * a.reference_length_mm / tie;
         actuators.push(ActuatorSpan {
             from: from.clone(),
             to: to.clone(),
             length_mm: d,
-        });
-    }
-    if actuators.is_empty() {
-        return Err(BuildError::Parameter {
-            key: "parts".into(),
-            message: "a design needs an actuator-anchors part with at least one span".into(),
+            tie_length_mm: tie,
+            stretch_mm: d - tie,
+            preload_n: -k_n_per_mm * (d - tie),
         });
     }
     let clamp_span = clamp.span_mm;
@@ -242,15 +279,40 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         thickness_mm: design.material.thickness_mm,
         youngs_modulus_mpa: design.material.youngs_modulus_mpa,
     };
-    let l1 = actuators[0].length_mm;
-    let l2 = actuators.get(1).map_or(l1, |s| s.length_mm);
+    let a1 = &actuators[0];
+    let a2 = actuators.get(1).unwrap_or(a1);
     let derived = DerivedGeometry {
-        actuator_length_mm: [l1, l2],
+        actuator_length_mm: [a1.tie_length_mm, a2.tie_length_mm],
+        preload_n: [a1.preload_n, a2.preload_n],
         switches: frame.switches.min(actuators.len() as u32),
         beam: geometry,
     };
     let inputs = model::resolve(design, &derived);
     let prediction = model::predict(&inputs);
+    let (left, right) = frame.base_extent_mm(&ctx);
+    let mut post_inputs = Vec::new();
+    for (name, st) in &posts {
+        let h = site3(&format!("{name}.tie"))
+            .map(|p| p.z)
+            .unwrap_or(ctx.actuator_height_mm);
+        post_inputs.push((name.clone(), *st, h));
+    }
+    let mechanics = crate::mechanics::analyse(&crate::mechanics::Inputs {
+        youngs_modulus_mpa: design.material.youngs_modulus_mpa,
+        thickness_mm: design.material.thickness_mm,
+        frame_part: &frame_name,
+        frame: frame.structure(right - left),
+        span_mm: clamp_span,
+        beam_width_mm: frame.beam_width_mm,
+        precompression_mm: geometry.precompression_mm(),
+        beam_height_mm: clamp.root.z,
+        posts: post_inputs,
+        post_load_n: inputs
+            .halves
+            .iter()
+            .map(|h| h.n_n + h.preload_n)
+            .fold(0.0, f64::max),
+    });
     annotate(&mut sheet, design, &prediction, derived.switches);
     Ok(Built {
         design: design.clone(),
@@ -267,6 +329,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         folded,
         inputs,
         prediction,
+        mechanics,
+        assembly: Vec::new(),
     })
 }
 
@@ -289,8 +353,10 @@ struct Clamp {
     root: DVec3,
     /// Unit vector along the beam from the root clamp.
     dir: DVec3,
-    /// Distance from the root clamp along the beam to wall 2's plane: the
-    /// clamp span the walls give the beam, mm.
+    /// Unit normal of the beam's plane (the direction it buckles in).
+    normal: DVec3,
+    /// Distance from the root clamp along the beam to the far clamp's
+    /// plane: the clamp span the walls give the beam, mm.
     span_mm: f64,
 }
 
@@ -300,28 +366,18 @@ fn clamp_geometry(
     frame: &str,
     params: &BeamFrame,
 ) -> Result<Clamp, BuildError> {
+    let q = params.clamp_query();
     let face = |n: &str| {
         sheet
             .face_index(frame, n)
             .ok_or_else(|| BuildError::UnknownSite(format!("{frame}.{n}")))
     };
-    let (beam, wall2) = (face("beam")?, face("wall_2")?);
-    let fold = sheet
-        .folds
-        .iter()
-        .find(|f| {
-            f.faces.contains(&beam) && f.faces.contains(&face("root_tab").unwrap_or(usize::MAX))
-        })
-        .ok_or_else(|| BuildError::UnknownSite(format!("{frame}.beam root fold")))?;
-    let root = folded.point(beam, fold.a.midpoint(fold.b));
-    // Beam axis: from the root fold toward the far end in the flat, folded.
-    let tip = folded.point(
-        beam,
-        fold.a.midpoint(fold.b) + kurbo::Vec2::new(params.flat_length_mm, 0.0),
-    );
-    let dir = (tip - root).normalize();
-    let n2 = folded.normal(wall2);
-    let p2 = folded.point(wall2, sheet.faces[wall2].outline.vertices[0].p);
+    let (beam, far) = (face(q.beam_face)?, face(q.far_face)?);
+    // The frame is the assembly's root part: its frame is the sheet's.
+    let root = folded.point(beam, q.root_at);
+    let dir = (folded.point(beam, q.along) - root).normalize();
+    let n2 = folded.normal(far);
+    let p2 = folded.point(far, sheet.faces[far].outline.vertices[0].p);
     let denom = n2.dot(dir);
     if denom.abs() < 1e-9 {
         return Err(BuildError::Parameter {
@@ -332,6 +388,7 @@ fn clamp_geometry(
     Ok(Clamp {
         root,
         dir,
+        normal: folded.normal(beam),
         span_mm: (n2.dot(p2 - root) / denom).abs(),
     })
 }

@@ -342,7 +342,7 @@ fn drc_gate(
     stock_mm: Option<(f64, f64)>,
 ) -> Result<(cutfold::fab::Plan, Vec<cutfold::fab::drc::Finding>), Fail> {
     use cutfold::fab::drc::Severity;
-    let (plan, findings) = cutfold::fab::drc::check_all(&built.sheet, p, stock_mm);
+    let (plan, findings) = cutfold::fab::drc::check_built(built, p, stock_mm);
     let errors: Vec<String> = findings
         .iter()
         .filter(|f| f.severity == Severity::Error)
@@ -418,7 +418,7 @@ fn run_check(args: &CheckArgs) -> Result<ExitCode, Fail> {
     let design = template::load_with(&source, &frags, &args.design.sets)
         .map_err(|e| Fail::input(e.to_string()))?;
     let findings: Vec<Finding> = match build(&design) {
-        Ok(built) => cutfold::fab::drc::check_all(&built.sheet, &prof, stock_mm).1,
+        Ok(built) => cutfold::fab::drc::check_built(&built, &prof, stock_mm).1,
         Err(BuildError::Overlap { a, b, area_mm2, at }) => vec![Finding {
             severity: Severity::Error,
             rule: "overlap",

@@ -150,6 +150,7 @@ impl Study {
                 b.inputs.actuators[1].length_mm,
             ],
             switches: b.inputs.switches,
+            preload_n: [b.inputs.halves[0].preload_n, b.inputs.halves[1].preload_n],
             beam: b.inputs.beam,
         }
     }

@@ -182,12 +182,20 @@ impl Default for Environment {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Actuator {
-    /// Length between tie points in the assembled state, mm. The layout
-    /// places the contacts so the anchors are this far apart.
+    /// Tied length between the knots, mm. The layout places the contacts
+    /// so the anchors are this far apart with the beam in the rest state
+    /// that makes the actuator taut: tied at this length it has no preload.
     pub length_mm: f64,
     /// Length of switch 2's actuator when it differs (asymmetric
     /// oscillator), mm.
     pub second_length_mm: Option<f64>,
+    /// Length actually tied when it differs from the layout's `length_mm`,
+    /// mm: the stretch (anchor distance minus this) is a preload of
+    /// −k × stretch that the model takes into the force balance.
+    pub tie_length_mm: Option<f64>,
+    /// Same for switch 2 (defaults to `tie_length_mm` when both actuators
+    /// share one length), mm.
+    pub second_tie_length_mm: Option<f64>,
     /// Length at which the constants below were measured, mm.
     pub reference_length_mm: f64,
     /// Electrical resistance at the reference length, Ω (scales with length).
@@ -204,6 +212,8 @@ impl Default for Actuator {
         Actuator {
             length_mm: 69.0,
             second_length_mm: None,
+            tie_length_mm: None,
+            second_tie_length_mm: None,
             reference_length_mm: 69.0,
             resistance_ohm: 3.8,
             stiffness_n_per_mm: -0.28,
@@ -647,6 +657,17 @@ pub fn check(d: &Design) -> Result<(), (String, String)> {
     )?;
     if let Some(l) = d.actuator.second_length_mm {
         check_range("actuator.second_length_mm", l, 10.0, 500.0, "mm")?;
+    }
+    for (key, v) in [
+        ("actuator.tie_length_mm", d.actuator.tie_length_mm),
+        (
+            "actuator.second_tie_length_mm",
+            d.actuator.second_tie_length_mm,
+        ),
+    ] {
+        if let Some(l) = v {
+            check_range(key, l, 10.0, 500.0, "mm")?;
+        }
     }
     check_range(
         "actuator.reference_length_mm",

@@ -169,7 +169,8 @@ proptest! {
         fence in 0.0f64..4.0,
         fin in 4.0f64..14.0,
         bumper in 0.0f64..8.0,
-        stab_w in 8.0f64..18.0,
+        // The top stabilizers sit on the 14 mm end edges beside the tongues.
+        stab_w in 8.0f64..14.0,
     ) {
         let sets = [
             format!("parts.paddle.blade_width_mm={blade}"),

@@ -26,6 +26,7 @@ fn component_drawings_are_current() {
         actuator_length_mm: [69.0, 69.0],
         thickness_mm: 0.127,
         actuator_height_mm: BeamFrame::default().centre_height_mm(),
+        rest_rise_mm: BeamFrame::default().rest_rise_mm(),
     };
     let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/img"));
     let bless = std::env::var_os("CUTFOLD_BLESS").is_some();

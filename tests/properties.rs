@@ -17,8 +17,9 @@ proptest! {
         excess in 0.05f64..1.5,
         width in 4.0f64..14.0,
         wall_extra in 1.0f64..8.0,
-        l1 in 30.0f64..150.0,
-        l2 in 30.0f64..150.0,
+        // Switch 1's contact clears wall 2's box (32 mm) plus the rise.
+        l1 in 42.0f64..150.0,
+        l2 in 34.0f64..150.0,
         bias in 5.0f64..90.0,
         current in 0.05f64..3.0,
         fold in prop_oneof![Just(90.0f64), 85.0f64..95.0],

@@ -21,6 +21,7 @@
 //!        +-------+
 //! ```
 
+use super::biased_contact::BoxSide;
 use super::{check, Component, Context};
 use crate::compose::Part;
 use crate::geom::Contour;
@@ -61,6 +62,24 @@ pub struct BeamFrame {
     pub notch_width_mm: f64,
     /// Depth of that notch from the top edge, mm.
     pub notch_depth_mm: f64,
+    /// Depth of each wall's closed box tube, outside the span, mm. The
+    /// beam's ends are glued on the boxes' sides. 0 turns the boxes off:
+    /// single-plate walls and creased beam ends (they fail the mechanics
+    /// check).
+    pub wall_box_depth_mm: f64,
+    /// Whether a tie joins the wall tops over the span, closing the frame
+    /// so the base carries no bending (false fails the mechanics check).
+    pub top_tie: bool,
+    /// Width of the tongue at each end of the base that a contact post
+    /// folds up from, mm: equal to the post width, so the post's box
+    /// stands on the tongue and its panels clear the base in the flat.
+    pub tongue_width_mm: f64,
+    /// Length of those tongues, mm (0: the contacts join the plain edge).
+    pub tongue_length_mm: f64,
+    /// Which side of wall 2 (in the flat) its box is laid out from:
+    /// `right` leaves the base's bottom edge free left of wall 2, `left`
+    /// leaves it free right of wall 2.
+    pub wall_2_box_side: BoxSide,
 }
 
 impl Default for BeamFrame {
@@ -79,6 +98,11 @@ impl Default for BeamFrame {
             slot_width_mm: 1.5,
             notch_width_mm: 0.0,
             notch_depth_mm: 0.0,
+            wall_box_depth_mm: 6.0,
+            top_tie: true,
+            tongue_width_mm: 12.0,
+            tongue_length_mm: 8.0,
+            wall_2_box_side: BoxSide::Right,
         }
     }
 }
@@ -89,18 +113,154 @@ impl BeamFrame {
         self.beam_gap_mm + self.beam_width_mm / 2.0
     }
 
-    /// Base extent along x, mm: (left edge, right edge). The beam's plane
-    /// is at x = -clamp_tab_mm; each contact sits one actuator length away.
-    pub fn base_extent_mm(&self, ctx: &Context) -> (f64, f64) {
-        let xb = -self.clamp_tab_mm;
-        let right = xb + ctx.actuator_length_mm[0];
-        let left = if self.switches == 2 {
-            xb - ctx.actuator_length_mm[1]
+    /// Base outline: the rectangle between `left` and `right`, with the
+    /// notch under the flat beam centre `cx` and the contact tongues.
+    fn base_outline(&self, left: f64, right: f64, cx: f64) -> Contour {
+        let s2 = self.span_mm / 2.0;
+        let mut pts = Vec::new();
+        let (e, tw) = (self.tongue_length_mm, self.tongue_width_mm / 2.0);
+        let tongues = e > 0.0;
+        let two = self.switches == 2;
+        if tongues && two {
+            pts.extend([Point::new(left + e, -s2), Point::new(right - e, -s2)]);
+        } else if tongues {
+            pts.extend([Point::new(left, -s2), Point::new(right - e, -s2)]);
         } else {
-            xb - self.wall_width_mm / 2.0 - 10.0
+            pts.extend([Point::new(left, -s2), Point::new(right, -s2)]);
+        }
+        if tongues {
+            pts.extend([
+                Point::new(right - e, -tw),
+                Point::new(right, -tw),
+                Point::new(right, tw),
+                Point::new(right - e, tw),
+                Point::new(right - e, s2),
+            ]);
+        } else {
+            pts.push(Point::new(right, s2));
+        }
+        if self.notch_width_mm > 0.0 && self.notch_depth_mm > 0.0 {
+            // Under the flat beam's centre, where a hanging part lies flat.
+            let (n0, n1, nd) = (
+                cx - self.notch_width_mm / 2.0,
+                cx + self.notch_width_mm / 2.0,
+                s2 - self.notch_depth_mm,
+            );
+            pts.extend([
+                Point::new(n1, s2),
+                Point::new(n1, nd),
+                Point::new(n0, nd),
+                Point::new(n0, s2),
+            ]);
+        }
+        if tongues && two {
+            pts.extend([
+                Point::new(left + e, s2),
+                Point::new(left + e, tw),
+                Point::new(left, tw),
+                Point::new(left, -tw),
+                Point::new(left + e, -tw),
+            ]);
+        } else {
+            pts.push(Point::new(left, s2));
+        }
+        Contour::polygon(&pts)
+    }
+
+    /// Box depth in use, mm (0: no boxes).
+    fn box_depth(&self) -> f64 {
+        self.wall_box_depth_mm.max(0.0)
+    }
+
+    /// Length of the root tab and of the beam's lap over it, mm: the box
+    /// depth, or the clamp tab without boxes.
+    fn root_lap_mm(&self) -> f64 {
+        if self.box_depth() > 0.0 {
+            self.box_depth()
+        } else {
+            self.clamp_tab_mm
+        }
+    }
+
+    /// Arch rise the layout places the anchors for, mm: the model's apex
+    /// |w_rise| for this geometry (see [`crate::model::beam`]).
+    pub fn rest_rise_mm(&self) -> f64 {
+        let g = crate::model::beam::BeamGeometry {
+            span_mm: self.span_mm,
+            flat_length_mm: self.flat_length_mm,
+            ..crate::model::beam::BeamGeometry::REFERENCE
+        };
+        -crate::model::beam::snap_from_geometry(&g).w_rise_mm
+    }
+
+    /// Base extent along x, mm: (left edge, right edge). The beam's plane
+    /// is x = 0; each contact's tie sits one tied actuator length from the
+    /// beam centre in the rest state that pulls it taut (the arch bowed
+    /// away from that contact by the rise), so the actuator is tied
+    /// without preload.
+    pub fn base_extent_mm(&self, ctx: &Context) -> (f64, f64) {
+        let h = ctx.rest_rise_mm;
+        let right = ctx.actuator_length_mm[0] - h;
+        let left = if self.switches == 2 {
+            -(ctx.actuator_length_mm[1] - h)
+        } else {
+            -self.wall_width_mm - self.box_depth().max(4.0) - 6.0
         };
         (left, right)
     }
+
+    /// Where the beam is clamped, for the build's geometry queries: the
+    /// root clamp point and a second point along the beam axis, both on
+    /// the face named `beam` (flat, part frame), and the face whose plane
+    /// holds the far clamp (`wall_2`).
+    pub fn clamp_query(&self) -> ClampQuery {
+        let y = self.span_mm / 2.0 + self.beam_gap_mm + self.beam_width_mm / 2.0;
+        let x = 2.0 * self.root_lap_mm();
+        ClampQuery {
+            beam_face: "beam",
+            root_at: Point::new(x, y),
+            along: Point::new(x + self.flat_length_mm, y),
+            far_face: "wall_2",
+        }
+    }
+
+    /// The frame as the mechanics check sees it. `base_width_mm` is the
+    /// base's extent across the beam axis.
+    pub fn structure(&self, base_width_mm: f64) -> crate::mechanics::FrameStructure {
+        let d = self.box_depth();
+        crate::mechanics::FrameStructure {
+            wall_width_mm: self.wall_width_mm,
+            wall_height_mm: self.wall_height_mm,
+            wall_box_depth_mm: d,
+            tie_width_mm: if self.top_tie {
+                self.wall_width_mm
+            } else {
+                0.0
+            },
+            base_width_mm,
+            clamp: if d > 0.0 {
+                crate::mechanics::ClampKind::LaminatedOnBox {
+                    length_mm: self.clamp_tab_mm.min(d),
+                }
+            } else {
+                crate::mechanics::ClampKind::Crease
+            },
+        }
+    }
+}
+
+/// The beam's clamps, by face name and flat point (see
+/// [`BeamFrame::clamp_query`]).
+#[derive(Clone, Copy, Debug)]
+pub struct ClampQuery {
+    /// Face the beam is.
+    pub beam_face: &'static str,
+    /// Root clamp point on that face (mid-width), flat mm.
+    pub root_at: Point,
+    /// A point further along the beam axis, flat mm.
+    pub along: Point,
+    /// Face whose plane is the far clamp.
+    pub far_face: &'static str,
 }
 
 impl Component for BeamFrame {
@@ -125,12 +285,36 @@ impl Component for BeamFrame {
             "mm (beam_gap_mm + beam_width_mm + 1 at least)",
         )?;
         check(
-            "clamp_tab_mm",
-            self.clamp_tab_mm,
-            2.0,
-            self.wall_width_mm / 2.0,
-            "mm (at most half the wall width)",
+            "wall_box_depth_mm",
+            self.wall_box_depth_mm,
+            0.0,
+            30.0,
+            "mm (0 for single-plate walls)",
         )?;
+        if self.wall_box_depth_mm > 0.0 {
+            check(
+                "wall_box_depth_mm",
+                self.wall_box_depth_mm,
+                2.0,
+                30.0,
+                "mm (0 for single-plate walls, else at least 2)",
+            )?;
+            check(
+                "clamp_tab_mm",
+                self.clamp_tab_mm,
+                2.0,
+                self.wall_box_depth_mm,
+                "mm (glued on the wall box's side: at most wall_box_depth_mm)",
+            )?;
+        } else {
+            check(
+                "clamp_tab_mm",
+                self.clamp_tab_mm,
+                2.0,
+                self.wall_width_mm / 2.0,
+                "mm (at most half the wall width)",
+            )?;
+        }
         check("wall_width_mm", self.wall_width_mm, 4.0, 100.0, "mm")?;
         check("wall_fold_deg", self.wall_fold_deg, 45.0, 135.0, "degrees")?;
         if !(1..=2).contains(&self.switches) {
@@ -150,9 +334,9 @@ impl Component for BeamFrame {
         if self.notch_width_mm != 0.0 {
             // The notch lies under the flat beam's centre, between wall 1
             // and the base's right edge.
-            let cx = self.clamp_tab_mm + self.flat_length_mm / 2.0;
-            let room =
-                (cx - 2.0).min(self.clamp_tab_mm + ctx.actuator_length_mm[0] - cx - 2.0) * 2.0;
+            let cx = 2.0 * self.root_lap_mm() + self.flat_length_mm / 2.0;
+            let (_, right) = self.base_extent_mm(ctx);
+            let room = (cx - 2.0).min(right - cx - 2.0) * 2.0;
             check(
                 "notch_width_mm",
                 self.notch_width_mm,
@@ -168,13 +352,31 @@ impl Component for BeamFrame {
             self.span_mm * 0.8,
             "mm (at most 80 % of the span, so the base holds together)",
         )?;
-        let min_len = self.wall_width_mm / 2.0 + 6.0;
+        // Each contact's tie must sit beyond what lies along its end of
+        // the base: its tongue, wall 2's box on that side, wall 1 (left).
+        let h = ctx.rest_rise_mm;
+        let e = self.tongue_length_mm.max(0.0);
+        let d = self.box_depth();
+        let chain = if d > 0.0 {
+            2.0 * d + self.wall_width_mm + LOCK_TAB_MM
+        } else {
+            0.0
+        };
+        let right_min = (e + 1.0).max(match self.wall_2_box_side {
+            BoxSide::Right => chain + 1.0,
+            BoxSide::Left => 0.0,
+        }) + h;
+        let left_min = (self.wall_width_mm + e + 1.0).max(match self.wall_2_box_side {
+            BoxSide::Left => self.wall_width_mm + chain + 1.0,
+            BoxSide::Right => 0.0,
+        }) + h;
         for (i, l) in ctx.actuator_length_mm.iter().enumerate() {
+            let min_len = if i == 0 { right_min } else { left_min };
             if i < self.switches as usize && *l < min_len {
                 return Err((
                     "actuator".into(),
                     format!(
-                        "actuator {} is {l} mm; the frame needs at least {min_len} mm (half the wall width + 6 mm) to reach its contact",
+                        "actuator {} is {l} mm; the frame needs at least {min_len:.2} mm (its tongue, wall and wall box on that side plus the arch rise) to reach its contact",
                         i + 1
                     ),
                 ));
@@ -188,50 +390,56 @@ impl Component for BeamFrame {
         let s2 = self.span_mm / 2.0;
         let (left, right) = self.base_extent_mm(ctx);
         let c = self.clamp_tab_mm;
+        let d = self.box_depth();
         let ww = self.wall_width_mm;
         let wh = self.wall_height_mm;
         let y0 = s2 + self.beam_gap_mm;
         let y1 = y0 + self.beam_width_mm;
         let l0 = self.flat_length_mm;
+        let r = self.root_lap_mm();
+        // Flat x of the root clamp (where the free beam begins).
+        let xc = r + r;
 
-        let base_outline = if self.notch_width_mm > 0.0 && self.notch_depth_mm > 0.0 {
-            // Under the flat beam's centre, where a hanging part lies flat.
-            let cx = c + l0 / 2.0;
-            let (n0, n1, nd) = (
-                cx - self.notch_width_mm / 2.0,
-                cx + self.notch_width_mm / 2.0,
-                s2 - self.notch_depth_mm,
-            );
-            Contour::polygon(&[
-                Point::new(left, -s2),
-                Point::new(right, -s2),
-                Point::new(right, s2),
-                Point::new(n1, s2),
-                Point::new(n1, nd),
-                Point::new(n0, nd),
-                Point::new(n0, s2),
-                Point::new(left, s2),
-            ])
-        } else {
-            Contour::rect(left, -s2, right - left, self.span_mm)
-        };
+        let base_outline = self.base_outline(left, right, xc + l0 / 2.0);
         let base = p.face("base", base_outline);
         if self.slot_length_mm > 0.0 {
-            // Under the folded beam centre: the beam plane is x = -c.
+            // Under the folded beam centre: the beam plane is x = 0.
             let h = self.slot_length_mm / 2.0 - self.slot_width_mm / 2.0;
             p.holes.push((
                 "guide_slot".into(),
                 base,
                 Contour::slot(
-                    Point::new(-c, -h.max(0.0)),
-                    Point::new(-c, h.max(1e-3)),
+                    Point::new(0.0, -h.max(0.0)),
+                    Point::new(0.0, h.max(1e-3)),
                     self.slot_width_mm,
                 ),
             ));
         }
-        p.port("right", base, Point::new(right, -s2), Point::new(right, s2));
-        p.port("left", base, Point::new(left, s2), Point::new(left, -s2));
-        // Bottom edge either side of wall 2, for stabilizers and paddles.
+        // The contacts join at the tongues' ends (the whole edge without
+        // tongues).
+        let tw = if self.tongue_length_mm > 0.0 {
+            self.tongue_width_mm / 2.0
+        } else {
+            s2
+        };
+        p.port("right", base, Point::new(right, -tw), Point::new(right, tw));
+        p.port("left", base, Point::new(left, tw), Point::new(left, -tw));
+        if self.tongue_length_mm > 0.0 {
+            // The end edges beside the tongues, for stabilizers.
+            let e = self.tongue_length_mm;
+            let (xr, xl) = (right - e, if self.switches == 2 { left + e } else { left });
+            p.port("right_upper", base, Point::new(xr, tw), Point::new(xr, s2));
+            p.port(
+                "right_lower",
+                base,
+                Point::new(xr, -s2),
+                Point::new(xr, -tw),
+            );
+            if self.switches == 2 {
+                p.port("left_upper", base, Point::new(xl, s2), Point::new(xl, tw));
+                p.port("left_lower", base, Point::new(xl, -tw), Point::new(xl, -s2));
+            }
+        }
         p.port(
             "bottom",
             base,
@@ -240,6 +448,8 @@ impl Component for BeamFrame {
         );
         p.port("top", base, Point::new(right, s2), Point::new(left, s2));
 
+        // Walls: both span x in [-ww, 0]; their right edges meet the beam
+        // plane x = 0.
         let wall1 = p.face("wall_1", Contour::rect(-ww, s2, ww, wh));
         p.fold(
             [base, wall1],
@@ -247,51 +457,135 @@ impl Component for BeamFrame {
             Point::new(-ww, s2),
             self.wall_fold_deg,
         );
-        let xw2 = -c - ww / 2.0;
-        let wall2 = p.face("wall_2", Contour::rect(xw2, -s2 - wh, ww, wh));
+        let wall2 = p.face("wall_2", Contour::rect(-ww, -s2 - wh, ww, wh));
         p.fold(
             [base, wall2],
-            Point::new(xw2, -s2),
-            Point::new(xw2 + ww, -s2),
+            Point::new(-ww, -s2),
+            Point::new(0.0, -s2),
             self.wall_fold_deg,
         );
+        if d > 0.0 {
+            // Each wall closes into a box tube outside the span: side,
+            // back, side (the one in the beam plane), locking tab. Wall 1's
+            // box hangs off its left edge, wall 2's off its right edge, so
+            // the beam plane side comes last for wall 1 and first for
+            // wall 2.
+            box_chain(&mut p, "wall_1", wall1, -ww, s2, s2 + wh, -1.0, ww, d);
+            match self.wall_2_box_side {
+                BoxSide::Right => {
+                    box_chain(&mut p, "wall_2", wall2, 0.0, -s2 - wh, -s2, 1.0, ww, d)
+                }
+                BoxSide::Left => {
+                    box_chain(&mut p, "wall_2", wall2, -ww, -s2 - wh, -s2, -1.0, ww, d)
+                }
+            }
+        }
+        if self.top_tie {
+            // Tie over the span from wall 1's top to wall 2's outer face.
+            let yt = s2 + wh;
+            let len = self.span_mm + d;
+            let tie = p.face("tie", Contour::rect(-ww, yt, ww, len));
+            p.fold([wall1, tie], Point::new(-ww, yt), Point::new(0.0, yt), 90.0);
+            let tt = p.face("tie_tab", Contour::rect(-ww, yt + len, ww, LOCK_TAB_MM));
+            p.fold(
+                [tie, tt],
+                Point::new(0.0, yt + len),
+                Point::new(-ww, yt + len),
+                90.0,
+            );
+            p.marks
+                .push(("glue".into(), Contour::rect(-ww, yt + len, ww, LOCK_TAB_MM)));
+        }
 
-        let root = p.face("root_tab", Contour::rect(0.0, y0, c, y1 - y0));
-        // Folds flat onto wall 1's inner face: glue it there.
+        // Root tab on wall 1's right edge: folds out against the box's
+        // beam-plane side; the beam folds back over it (laminated over
+        // `r`), runs across the span and its far end is glued flat on
+        // wall 2's box side over `c`.
+        let root = p.face("root_tab", Contour::rect(0.0, y0, r, y1 - y0));
         p.fold(
             [wall1, root],
             Point::new(0.0, y1),
             Point::new(0.0, y0),
-            180.0,
+            ROOT_TAB_FOLD_DEG,
         );
-        let beam = p.face("beam", Contour::rect(c, y0, l0, y1 - y0));
-        // The beam's bottom edge (nearest the base once folded).
+        let beam = p.face("beam", Contour::rect(r, y0, r + l0 + c, y1 - y0));
         p.port(
             "beam_bottom",
             beam,
-            Point::new(c, y0),
-            Point::new(c + l0, y0),
+            Point::new(xc, y0),
+            Point::new(xc + l0, y0),
         );
-        p.fold([root, beam], Point::new(c, y0), Point::new(c, y1), -90.0);
-        let far = p.face("far_tab", Contour::rect(c + l0, y0, c, y1 - y0));
-        p.fold(
-            [beam, far],
-            Point::new(c + l0, y0),
-            Point::new(c + l0, y1),
-            -90.0,
-        );
+        p.fold([root, beam], Point::new(r, y0), Point::new(r, y1), 180.0);
 
         p.sites.push((
             "centre".into(),
             beam,
-            Point::new(c + l0 / 2.0, (y0 + y1) / 2.0),
+            Point::new(xc + l0 / 2.0, (y0 + y1) / 2.0),
         ));
-        // Glue zones where the tabs land once folded.
+        // Glue zones: the root lap and the far tab.
         p.marks
-            .push(("glue".into(), Contour::rect(-c, y0, c, y1 - y0)));
-        let yg = -s2 - self.beam_gap_mm - self.beam_width_mm;
+            .push(("glue".into(), Contour::rect(r, y0, r, y1 - y0)));
         p.marks
-            .push(("glue".into(), Contour::rect(-c, yg, c, self.beam_width_mm)));
+            .push(("glue".into(), Contour::rect(xc + l0, y0, c, y1 - y0)));
         p
+    }
+}
+
+/// Width of the locking tabs that close boxes and hold the tie, mm.
+pub const LOCK_TAB_MM: f64 = 4.0;
+
+/// Gap between a wall box's panels and the base edge in the flat, mm
+/// (wider than any profile's smallest feature).
+pub const BOX_RELIEF_MM: f64 = 1.0;
+
+/// Root tab fold against the box side (mountain: away from the span).
+const ROOT_TAB_FOLD_DEG: f64 = -90.0;
+
+/// A wall's box tube: side, back, side, locking tab, hanging off the wall
+/// edge at flat x = `x_edge` (between flat y `ya`..`yb`), laid out toward
+/// `dir` (-1: left, +1: right). Faces are named `{wall}_side_a`,
+/// `{wall}_back`, `{wall}_side_b`, `{wall}_lock`.
+#[allow(clippy::too_many_arguments)]
+fn box_chain(
+    p: &mut Part,
+    wall: &str,
+    wall_face: usize,
+    x_edge: f64,
+    ya: f64,
+    yb: f64,
+    dir: f64,
+    ww: f64,
+    d: f64,
+) {
+    // The panels stop short of the base edge so they cut free of it.
+    let (ya, yb) = if ya.abs() < yb.abs() {
+        (ya + BOX_RELIEF_MM, yb)
+    } else {
+        (ya, yb - BOX_RELIEF_MM)
+    };
+    let h = yb - ya;
+    let widths = [
+        ("side_a", d),
+        ("back", ww),
+        ("side_b", d),
+        ("lock", LOCK_TAB_MM),
+    ];
+    let mut prev = wall_face;
+    let mut x = x_edge;
+    for (name, w) in widths {
+        let x1 = x + dir * w;
+        let f = p.face(
+            &format!("{wall}_{name}"),
+            Contour::rect(x.min(x1), ya, w, h),
+        );
+        // Axis oriented so each panel turns the same way round the tube.
+        let (a, b) = if dir < 0.0 {
+            (Point::new(x, ya), Point::new(x, yb))
+        } else {
+            (Point::new(x, yb), Point::new(x, ya))
+        };
+        p.fold([prev, f], a, b, -90.0);
+        prev = f;
+        x = x1;
     }
 }

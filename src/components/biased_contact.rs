@@ -42,13 +42,36 @@ pub struct BiasedContact {
     pub pad_mm: f64,
     /// Switch number engraved on the post (1 or 2).
     pub switch: u32,
+    /// Depth of the post's closed box tube toward the beam, mm (0: a single
+    /// film plate on a crease, which fails the mechanics check). The
+    /// actuator passes through both the front and the back of the box.
+    pub box_depth_mm: f64,
+    /// Glued film layers of the post's front face (1 to 3): the flap
+    /// presses on it between the box's sides.
+    pub front_layers: u32,
+    /// Which side edge of the post (seen in the flat, hinge at the bottom)
+    /// the laminations and box are laid out from. Default: `right` for
+    /// switch 1 and `left` for switch 2, so both boxes lie on the same
+    /// side of the sheet and the two contacts mirror each other.
+    pub box_side: Option<BoxSide>,
+}
+
+/// A side of a post in the flat.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum BoxSide {
+    /// The post's left edge.
+    #[default]
+    Left,
+    /// The post's right edge.
+    Right,
 }
 
 impl Default for BiasedContact {
     fn default() -> Self {
         BiasedContact {
             post_height_mm: 14.0,
-            post_width_mm: 14.0,
+            post_width_mm: 12.0,
             flap_length_mm: 12.0,
             flap_width_mm: 10.0,
             corner_radius_mm: 2.0,
@@ -56,6 +79,30 @@ impl Default for BiasedContact {
             pass_hole_mm: 2.0,
             pad_mm: 6.0,
             switch: 1,
+            box_depth_mm: 6.0,
+            front_layers: 2,
+            box_side: None,
+        }
+    }
+}
+
+impl BiasedContact {
+    /// The side the box is laid out from, defaults applied.
+    pub fn side(&self) -> BoxSide {
+        self.box_side.unwrap_or(if self.switch == 1 {
+            BoxSide::Right
+        } else {
+            BoxSide::Left
+        })
+    }
+
+    /// The post as the mechanics check sees it.
+    pub fn structure(&self) -> crate::mechanics::PostStructure {
+        crate::mechanics::PostStructure {
+            width_mm: self.post_width_mm,
+            box_depth_mm: self.box_depth_mm.max(0.0),
+            front_layers: self.front_layers,
+            pad_mm: self.pad_mm,
         }
     }
 }
@@ -119,6 +166,21 @@ impl Component for BiasedContact {
             "mm",
         )?;
         check("bias_deg", self.bias_deg, 5.0, 90.0, "degrees")?;
+        if self.box_depth_mm != 0.0 {
+            check(
+                "box_depth_mm",
+                self.box_depth_mm,
+                2.0,
+                30.0,
+                "mm (0 for a single plate, else at least 2)",
+            )?;
+        }
+        if !(1..=3).contains(&self.front_layers) {
+            return Err((
+                "front_layers".into(),
+                format!("expected 1, 2 or 3, found {}", self.front_layers),
+            ));
+        }
         if !(1..=2).contains(&self.switch) {
             return Err((
                 "switch".into(),
@@ -149,11 +211,56 @@ impl Component for BiasedContact {
         );
 
         let pass = Point::new(0.0, z);
-        p.holes.push((
-            "pass".into(),
-            post,
-            Contour::circle(pass, self.pass_hole_mm / 2.0),
-        ));
+        let rp = self.pass_hole_mm / 2.0;
+        p.holes
+            .push(("pass".into(), post, Contour::circle(pass, rp)));
+        // Laminations fold one under the other from the post's side edge
+        // (toward the beam side), then the box: side, back, side, lock.
+        let dir = match self.side() {
+            BoxSide::Left => -1.0,
+            BoxSide::Right => 1.0,
+        };
+        let mut prev = post;
+        let mut x = dir * pw / 2.0;
+        let panel = |p: &mut Part, prev: usize, x: f64, name: &str, w: f64, ang: f64| {
+            let x1 = x + dir * w;
+            let f = p.face(name, Contour::rect(x.min(x1), 0.0, w, ph));
+            p.fold([prev, f], Point::new(x, 0.0), Point::new(x, ph), ang);
+            (f, x1)
+        };
+        for k in 1..self.front_layers {
+            let (f, x1) = panel(&mut p, prev, x, &format!("front_{k}"), pw, 180.0);
+            p.holes.push((
+                "pass".into(),
+                f,
+                Contour::circle(Point::new((x + x1) / 2.0, z), rp),
+            ));
+            prev = f;
+            x = x1;
+        }
+        if self.box_depth_mm > 0.0 {
+            let d = self.box_depth_mm;
+            let lock = crate::components::beam_frame::LOCK_TAB_MM;
+            // Toward the beam: away from the flap, which folds over the
+            // post's outer side; each lamination turns the film over.
+            let ang = if (self.front_layers - 1).is_multiple_of(2) {
+                90.0
+            } else {
+                -90.0
+            };
+            for (name, w) in [("side_a", d), ("back", pw), ("side_b", d), ("lock", lock)] {
+                let (f, x1) = panel(&mut p, prev, x, name, w, ang);
+                if name == "back" {
+                    p.holes.push((
+                        "pass".into(),
+                        f,
+                        Contour::circle(Point::new((x + x1) / 2.0, z), rp),
+                    ));
+                }
+                prev = f;
+                x = x1;
+            }
+        }
         // Mirror of the pass hole about the hinge: where the flap meets it.
         let tie = Point::new(0.0, 2.0 * ph - z);
         p.sites.push(("tie".into(), flap, tie));

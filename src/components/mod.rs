@@ -27,6 +27,10 @@ pub struct Context {
     /// Height of the actuators above the base in the assembled state, mm
     /// (set by the beam frame, read by the contacts).
     pub actuator_height_mm: f64,
+    /// Arch rise of the beam's rest state, mm (positive): the layout places
+    /// the anchors for it (set by the build from the beam frame or a
+    /// measured `beam.w_rise_mm`).
+    pub rest_rise_mm: f64,
 }
 
 /// A component kind: its name in templates and how to build it.

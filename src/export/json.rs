@@ -13,7 +13,7 @@ use serde_json::{json, Value};
 pub fn report(built: &Built) -> Value {
     let plain = crate::fab::Profile::default();
     let plan = crate::fab::plan_or_plain(&built.sheet, &plain);
-    let findings = crate::fab::drc::check(&built.sheet, &plain, None);
+    let findings = crate::fab::drc::check_design(built, &plain, None);
     report_with(built, &plan, &findings)
 }
 
@@ -58,6 +58,7 @@ pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
         "period": p,
         "model_inputs": built.inputs,
         "folded": built.folded_report,
+        "mechanics": built.mechanics,
         "fabrication": {
             "job": plan.stats,
             "drc": findings,

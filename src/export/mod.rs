@@ -172,7 +172,7 @@ pub const FORMATS: [&str; 7] = ["svg", "dxf", "fold", "json", "png", "obj", "md"
 /// Design-rule errors are not checked here: see [`crate::fab::drc`].
 pub fn render_all(built: &Built, opts: &Options) -> Result<Vec<(String, Vec<u8>)>, Error> {
     let plan = crate::fab::plan(&built.sheet, &opts.profile)?;
-    let findings = crate::fab::drc::check(&built.sheet, &opts.profile, None);
+    let findings = crate::fab::drc::check_design(built, &opts.profile, None);
     render(built, &plan, &findings, opts)
 }
 

@@ -393,3 +393,32 @@ fn nearest_part(sheet: &Sheet, p: Point) -> String {
     }
     best.1
 }
+
+/// The sheet's checks plus the folded device's: the mechanics findings
+/// (frame, posts, clamps) and the assembly findings of the build.
+pub fn check_design(
+    built: &crate::build::Built,
+    profile: &Profile,
+    stock_mm: Option<(f64, f64)>,
+) -> Vec<Finding> {
+    let mut out = check(&built.sheet, profile, stock_mm);
+    out.extend(device_findings(built));
+    out
+}
+
+/// [`check_all`] plus the folded device's findings (see [`check_design`]).
+pub fn check_built(
+    built: &crate::build::Built,
+    profile: &Profile,
+    stock_mm: Option<(f64, f64)>,
+) -> (Option<super::Plan>, Vec<Finding>) {
+    let (plan, mut findings) = check_all(&built.sheet, profile, stock_mm);
+    findings.extend(device_findings(built));
+    (plan, findings)
+}
+
+fn device_findings(built: &crate::build::Built) -> Vec<Finding> {
+    let mut out = built.mechanics.findings.clone();
+    out.extend(built.assembly.iter().cloned());
+    out
+}

@@ -36,6 +36,9 @@ pub struct DerivedGeometry {
     pub actuator_length_mm: [f64; 2],
     /// Number of switches (1 = one-shot switch, 2 = oscillator).
     pub switches: u32,
+    /// Tension of each actuator at rest from a tie shorter than its anchor
+    /// distance, −k × stretch, N (0 when tied to the anchor distance).
+    pub preload_n: [f64; 2],
     /// Beam geometry, span from the folded state.
     pub beam: BeamGeometry,
 }
@@ -50,7 +53,10 @@ pub struct SnapHalf {
     pub w_snap_mm: f64,
     /// Snap force, N.
     pub f_snap_n: f64,
-    /// Net force the actuator must add, N = F_snap − k (w_snap − w_rise), N.
+    /// Actuator tension at rest (preload from tying), N.
+    pub preload_n: f64,
+    /// Net force the actuator must add, N = F_snap − k (w_snap − w_rise)
+    /// − preload, N.
     pub n_n: f64,
 }
 
@@ -200,16 +206,30 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
     // own frame it is negative like w_snap.
     let w_back = -m.w_snap_back_mm.unwrap_or(-w_snap);
     let f_back = m.f_snap_back_n.unwrap_or(f_snap);
-    let half = |w_s: f64, f: f64, k: f64| SnapHalf {
+    // A preloaded actuator starts the pull already under tension: it has
+    // that much less to add.
+    let half = |w_s: f64, f: f64, k: f64, pre: f64| SnapHalf {
         w_rise_mm: w_rise,
         w_snap_mm: w_s,
         f_snap_n: f,
-        n_n: f - k * (w_s - w_rise),
+        preload_n: pre,
+        n_n: f - k * (w_s - w_rise) - pre,
     };
     let halves = [
-        half(w_snap, f_snap, actuators[0].k_n_per_mm),
-        half(w_back, f_back, actuators[1].k_n_per_mm),
+        half(
+            w_snap,
+            f_snap,
+            actuators[0].k_n_per_mm,
+            derived.preload_n[0],
+        ),
+        half(
+            w_back,
+            f_back,
+            actuators[1].k_n_per_mm,
+            derived.preload_n[1],
+        ),
     ];
+    src("preload", "geometry (anchor distance minus tied length)");
     src("current", "template");
     Inputs {
         current_a: design.supply.current_a,

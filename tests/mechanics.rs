@@ -1,0 +1,165 @@
+//! The folded frame and posts: where the stiffening panels land, the
+//! mechanics figures a user sees in the report, and the seeded faults.
+
+use cutfold::{build, template};
+use glam::DVec3;
+
+fn reference() -> build::Built {
+    let d = template::load(&template::Source::reference(), &[]).unwrap();
+    build::build(&d).unwrap()
+}
+
+fn with(sets: &[&str]) -> build::Built {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let d = template::load(&template::Source::reference(), &sets).unwrap();
+    build::build(&d).unwrap()
+}
+
+/// Folded corners of a face.
+fn corners(b: &build::Built, part: &str, face: &str) -> Vec<DVec3> {
+    let i = b
+        .sheet
+        .face_index(part, face)
+        .unwrap_or_else(|| panic!("{part}.{face}"));
+    b.sheet.faces[i]
+        .outline
+        .vertices
+        .iter()
+        .map(|v| b.folded.point(i, v.p))
+        .collect()
+}
+
+fn span(c: &[DVec3], f: impl Fn(&DVec3) -> f64) -> (f64, f64) {
+    let v: Vec<f64> = c.iter().map(f).collect();
+    (
+        v.iter().cloned().fold(f64::INFINITY, f64::min),
+        v.iter().cloned().fold(f64::NEG_INFINITY, f64::max),
+    )
+}
+
+fn near(a: (f64, f64), b: (f64, f64)) -> bool {
+    (a.0 - b.0).abs() < 1e-6 && (a.1 - b.1).abs() < 1e-6
+}
+
+#[test]
+fn wall_boxes_tie_and_clamps_land_where_the_mechanics_assumes() {
+    let b = reference();
+    // Wall 1's beam-plane side: the plane x = 0, outside the span.
+    let c = corners(&b, "frame", "wall_1_side_b");
+    assert!(near(span(&c, |p| p.x), (0.0, 0.0)), "{c:?}");
+    assert!(near(span(&c, |p| p.y), (20.0, 26.0)), "{c:?}");
+    // Wall 2's beam-plane side likewise, beyond wall 2.
+    let c = corners(&b, "frame", "wall_2_side_a");
+    assert!(near(span(&c, |p| p.x), (0.0, 0.0)), "{c:?}");
+    assert!(near(span(&c, |p| p.y), (-26.0, -20.0)), "{c:?}");
+    // Backs 6 mm out, across the wall width.
+    let c = corners(&b, "frame", "wall_1_back");
+    assert!(near(span(&c, |p| p.y), (26.0, 26.0)), "{c:?}");
+    assert!(near(span(&c, |p| p.x), (-16.0, 0.0)), "{c:?}");
+    // Root tab on wall 1's box side; the beam in the plane x = 0 from its
+    // lap through the span onto wall 2's box side.
+    let c = corners(&b, "frame", "root_tab");
+    assert!(near(span(&c, |p| p.x), (0.0, 0.0)));
+    assert!(near(span(&c, |p| p.y), (20.0, 26.0)), "{c:?}");
+    let c = corners(&b, "frame", "beam");
+    assert!(near(span(&c, |p| p.x), (0.0, 0.0)));
+    let (lo, hi) = span(&c, |p| p.y);
+    assert!((hi - 26.0).abs() < 1e-6 && (lo - (20.0 - 40.28 - 6.0)).abs() < 1e-6);
+    // The tie lies over the wall tops, from wall 1 to wall 2's box back,
+    // and its tab hangs down that back's outer face.
+    let c = corners(&b, "frame", "tie");
+    assert!(near(span(&c, |p| p.z), (14.0, 14.0)), "{c:?}");
+    assert!(near(span(&c, |p| p.y), (-26.0, 20.0)), "{c:?}");
+    let c = corners(&b, "frame", "tie_tab");
+    assert!(near(span(&c, |p| p.y), (-26.0, -26.0)), "{c:?}");
+    assert!(near(span(&c, |p| p.z), (10.0, 14.0)), "{c:?}");
+    assert!((b.folded_report.clamp_span_mm - 40.0).abs() < 1e-9);
+}
+
+#[test]
+fn post_boxes_stand_on_their_tongues_toward_the_beam() {
+    let b = reference();
+    let right = 69.0 - 2.12;
+    let c = corners(&b, "contact_right", "back");
+    assert!(near(span(&c, |p| p.x), (right - 6.0, right - 6.0)), "{c:?}");
+    assert!(near(span(&c, |p| p.z), (0.0, 14.0)), "{c:?}");
+    let c = corners(&b, "contact_right", "front_1");
+    assert!(near(span(&c, |p| p.x), (right, right)), "{c:?}");
+    let c = corners(&b, "contact_left", "back");
+    assert!(
+        near(span(&c, |p| p.x), (-right + 6.0, -right + 6.0)),
+        "{c:?}"
+    );
+}
+
+#[test]
+fn reference_report_meets_the_stiffness_and_preload_figures() {
+    let b = reference();
+    let r = cutfold::export::json::report(&b);
+    let m = &r["mechanics"];
+    let f = m["frame_deflection_mm"].as_f64().unwrap();
+    let fa = m["frame_deflection_allowed_mm"].as_f64().unwrap();
+    let pre = r["folded"]["precompression_mm"].as_f64().unwrap();
+    assert!(f <= fa && fa <= 0.1 * pre + 1e-12, "{f} {fa} {pre}");
+    assert!(m["post_deflection_mm"].as_f64().unwrap() <= 0.3);
+    assert_eq!(m["post_deflection_allowed_mm"].as_f64(), Some(0.3));
+    for a in r["folded"]["actuators"].as_array().unwrap() {
+        assert!(a["preload_n"].as_f64().unwrap().abs() <= 0.01, "{a}");
+        assert!((a["length_mm"].as_f64().unwrap() - 69.0).abs() < 1e-9);
+    }
+    assert!(
+        b.mechanics.findings.is_empty(),
+        "{:?}",
+        b.mechanics.findings
+    );
+    // Zero preload keeps the paper's numbers.
+    assert!((b.prediction.t_osc_s.unwrap() - 4.255).abs() < 1e-3);
+}
+
+#[test]
+fn turning_the_stiffening_off_fails_with_the_part_and_figures() {
+    let b = with(&["parts.frame.wall_box_depth_mm=0"]);
+    let f = b
+        .mechanics
+        .findings
+        .iter()
+        .find(|f| f.rule == "frame-stiffness")
+        .expect("frame finding");
+    assert_eq!(f.part, "frame");
+    assert!(
+        f.message.starts_with("frame too compliant: "),
+        "{}",
+        f.message
+    );
+    assert!(
+        f.message.contains("under 0.17 N, allowed 0.028 mm"),
+        "{}",
+        f.message
+    );
+    assert!(b.mechanics.findings.iter().any(|f| f.rule == "clamp"));
+    let b = with(&["parts.frame.top_tie=false"]);
+    assert!(b.mechanics.frame_deflection_mm > 0.028);
+    let b = with(&["parts.contact_right.box_depth_mm=0"]);
+    let f = b
+        .mechanics
+        .findings
+        .iter()
+        .find(|f| f.rule == "post-stiffness")
+        .expect("post finding");
+    assert_eq!(f.part, "contact_right");
+    assert!(b.mechanics.post_deflection_mm > 1.0);
+}
+
+#[test]
+fn a_short_tie_preloads_the_actuator_and_lowers_the_threshold() {
+    // Tied 2.12 mm short of the anchors: the accident.
+    let b = with(&["actuator.tie_length_mm=66.88"]);
+    let a = &b.folded_report.actuators[0];
+    assert!((a.stretch_mm - 2.12).abs() < 1e-9);
+    let k = 0.28 * 69.0 / 66.88;
+    assert!((a.preload_n - k * 2.12).abs() < 1e-9);
+    let n = b.inputs.halves[0].n_n;
+    // N = F_snap − k (w_snap − w_rise) − preload, k at the tied length.
+    assert!((n - (0.42 + k * 1.23 - k * 2.12)).abs() < 1e-9, "{n}");
+    assert!(b.prediction.i_min_a.unwrap() < 0.3);
+}
