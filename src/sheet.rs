@@ -104,6 +104,20 @@ pub struct Fold {
     pub part: String,
 }
 
+impl Fold {
+    /// The crease's layer, the one source every exporter (SVG, DXF, FOLD)
+    /// takes its assignment from: mountain below 0°, valley otherwise. A
+    /// 0° crease (a flexible connector that rests flat) is a valley that
+    /// is not folded, never a flat `F` edge.
+    pub fn layer(&self) -> Layer {
+        if self.angle_deg < 0.0 {
+            Layer::FoldMountain
+        } else {
+            Layer::FoldValley
+        }
+    }
+}
+
 /// A hole or slot cut inside one face.
 #[derive(Clone, Debug)]
 pub struct Hole {

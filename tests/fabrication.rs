@@ -371,7 +371,9 @@ fn fold_files_are_well_formed() {
             .collect();
         for (a, x) in asg.iter().zip(&ang) {
             match *a {
-                "V" => assert!(*x > 0.0),
+                // A crease that rests flat (a flexible connector) is an
+                // unfolded valley, as SVG and DXF draw it.
+                "V" => assert!(*x >= 0.0),
                 "M" => assert!(*x < 0.0),
                 "B" | "F" => assert_eq!(*x, 0.0),
                 other => panic!("{t}: assignment {other}"),

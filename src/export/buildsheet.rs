@@ -106,10 +106,10 @@ pub fn to_string(built: &Built) -> String {
     for (k, a) in built.folded_report.actuators.iter().enumerate() {
         let _ = writeln!(
             o,
-            "| CSCP actuator (conductive yarn) {} | {:.1} mm between knots; cut {:.0} mm ({} to {}) |",
+            "| CSCP actuator (conductive yarn) {} | {:.2} mm between knots; cut {:.0} mm ({} to {}) |",
             k + 1,
-            a.length_mm,
-            a.length_mm + KNOT_ALLOWANCE_MM,
+            a.tie_length_mm,
+            a.tie_length_mm + KNOT_ALLOWANCE_MM,
             a.from,
             a.to
         );
@@ -179,10 +179,23 @@ pub fn to_string(built: &Built) -> String {
     let _ = writeln!(o, "\nGlue each tab on its `glue` zone. Crease each contact flap to 180° minus its bias so it springs open.");
 
     let _ = writeln!(o, "\n## Wiring\n");
-    let _ = writeln!(
-        o,
-        "- Tie each actuator through its tie holes, taut with the beam in its starting state."
-    );
+    for (k, a) in built.folded_report.actuators.iter().enumerate() {
+        let _ = writeln!(
+            o,
+            "- Actuator {}: bow the beam away from its contact (the rest state that pulls it taut) and tie {:.2} mm between the knots; the anchors are then {:.2} mm apart, {}.",
+            k + 1,
+            a.tie_length_mm,
+            a.length_mm,
+            if a.preload_n.abs() <= 0.01 {
+                "so it is taut with no preload".to_string()
+            } else {
+                format!(
+                    "a {:.2} mm stretch that preloads it by {:.3} N (the prediction includes it)",
+                    a.stretch_mm, a.preload_n
+                )
+            }
+        );
+    }
     let _ = writeln!(
         o,
         "- Supply + ({:.3} A constant current) to the beam centre, where the actuators meet.",

@@ -263,11 +263,11 @@ pub fn to_string(built: &Built) -> Result<String, Error> {
             *edge_faces.entry((a.min(b), a.max(b))).or_default() += 1;
         }
     }
-    let fold_of = |a: Point, b: Point| -> Option<f64> {
+    let fold_of = |a: Point, b: Point| -> Option<&crate::sheet::Fold> {
         let m = a.midpoint(b);
         edges_by_kind.iter().find_map(|(_, seg, kind)| match kind {
             crate::sheet::EdgeKind::Fold(i) if point_segment_distance(m, seg.a, seg.b) < 1e-7 => {
-                Some(s.folds[*i].angle_deg)
+                Some(&s.folds[*i])
             }
             _ => None,
         })
@@ -285,10 +285,11 @@ pub fn to_string(built: &Built) -> Result<String, Error> {
         let (assign, angle) = if count == 1 {
             ("B", 0.0)
         } else {
+            // The assignment is the crease's layer, as SVG and DXF draw it.
             match fold_of(coords[a], coords[b]) {
-                Some(ang) if ang > 0.0 => ("V", ang),
-                Some(ang) if ang < 0.0 => ("M", ang),
-                _ => ("F", 0.0),
+                Some(f) if f.layer() == crate::sheet::Layer::FoldMountain => ("M", f.angle_deg),
+                Some(f) => ("V", f.angle_deg),
+                None => ("F", 0.0),
             }
         };
         ev.push(json!([a, b]));

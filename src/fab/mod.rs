@@ -420,12 +420,8 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
             if !edges.iter().any(|e| e.2 == EdgeKind::Fold(i)) {
                 continue;
             }
-            let mountain = fold.angle_deg < 0.0;
-            let layer = if mountain {
-                Layer::FoldMountain
-            } else {
-                Layer::FoldValley
-            };
+            let layer = fold.layer();
+            let mountain = layer == Layer::FoldMountain;
             match profile.style(fold.angle_deg) {
                 FoldStyle::Line | FoldStyle::Score => items.push(Item {
                     layer,
