@@ -26,6 +26,9 @@ use kurbo::Point;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
+/// Stretches smaller than this are coordinate rounding, mm.
+pub const STRETCH_NOISE_MM: f64 = 1e-6;
+
 /// One actuator as built.
 #[derive(Clone, Debug, Serialize)]
 pub struct ActuatorSpan {
@@ -261,14 +264,21 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         };
         let d = p.distance(q);
         let tie = tie_lengths[k.min(1)];
+        // The layout snaps coordinates to a fine grid; a stretch below that
+        // is the grid, not the tie (it would make the period jitter).
+        let stretch = if (d - tie).abs() < STRETCH_NOISE_MM {
+            0.0
+        } else {
+            d - tie
+        };
         let k_n_per_mm = a.stiffness_n_per_mm * a.reference_length_mm / tie;
         actuators.push(ActuatorSpan {
             from: from.clone(),
             to: to.clone(),
             length_mm: d,
             tie_length_mm: tie,
-            stretch_mm: d - tie,
-            preload_n: -k_n_per_mm * (d - tie),
+            stretch_mm: stretch,
+            preload_n: -k_n_per_mm * stretch,
         });
     }
     let clamp_span = clamp.span_mm;
@@ -314,6 +324,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             .fold(0.0, f64::max),
     });
     annotate(&mut sheet, design, &prediction, derived.switches);
+    let assembly = crate::assembly::check(&sheet, &folded, &resolved);
     Ok(Built {
         design: design.clone(),
         parts: resolved,
@@ -330,7 +341,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         inputs,
         prediction,
         mechanics,
-        assembly: Vec::new(),
+        assembly,
     })
 }
 

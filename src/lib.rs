@@ -18,6 +18,7 @@
 
 #![warn(missing_docs)]
 
+pub mod assembly;
 pub mod build;
 pub mod components;
 pub mod compose;

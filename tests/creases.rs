@@ -23,7 +23,7 @@ fn svg_folds(svg: &str, layer: &str, page: &Page) -> Vec<(Point, Point, f64)> {
             .next()
             .unwrap();
         let n: Vec<f64> = d
-            .split(|c: char| c == ' ' || c == 'M' || c == 'L')
+            .split([' ', 'M', 'L'])
             .filter(|t| !t.is_empty())
             .map(|t| t.parse().unwrap())
             .collect();

@@ -163,3 +163,121 @@ fn a_short_tie_preloads_the_actuator_and_lowers_the_threshold() {
     assert!((n - (0.42 + k * 1.23 - k * 2.12)).abs() < 1e-9, "{n}");
     assert!(b.prediction.i_min_a.unwrap() < 0.3);
 }
+
+fn tpl(name: &str) -> String {
+    format!("{}/templates/{name}.toml", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn template_with(name: &str, sets: &[&str]) -> build::Built {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let src = template::Source::from_file(&tpl(name)).unwrap();
+    build::build(&template::load(&src, &sets).unwrap()).unwrap()
+}
+
+#[test]
+fn a_blade_wider_than_its_slot_is_named_with_its_figures() {
+    // The swimmer as it was: a 12 mm blade and a 9 mm guide slot.
+    let b = template_with("swimmer", &["parts.frame.slot_length_mm=9"]);
+    let f = b
+        .assembly
+        .iter()
+        .find(|f| f.rule == "slot-fit")
+        .expect("slot finding");
+    assert_eq!(f.part, "paddle");
+    assert!(
+        f.message.contains(
+            "widest section (12.00 mm, face blade) does not pass frame's 9.00 mm guide_slot"
+        ),
+        "{}",
+        f.message
+    );
+    // The template's slot is sized from the blade.
+    assert!(template_with("swimmer", &[]).assembly.is_empty());
+    let b = template_with("stirrer", &["parts.agitator.blade_width_mm=20"]);
+    assert!(b
+        .assembly
+        .iter()
+        .any(|f| f.rule == "slot-fit" && f.part == "agitator"));
+}
+
+#[test]
+fn stabilizers_placed_off_centre_are_named() {
+    let src = template::Source::from_file(&tpl("swimmer")).unwrap();
+    let mut d = template::load(&src, &[]).unwrap();
+    let j = d
+        .joins
+        .iter_mut()
+        .find(|j| j.child.starts_with("stab_bottom_right"))
+        .unwrap();
+    j.offset_mm = 40.0;
+    let b = build::build(&d).unwrap();
+    let f = b
+        .assembly
+        .iter()
+        .find(|f| f.rule == "symmetry")
+        .expect("symmetry finding");
+    assert_eq!(f.part, "stab_bottom_right");
+    assert!(f.message.contains("differ by 5.00 mm"), "{}", f.message);
+}
+
+#[test]
+fn every_template_passes_the_mechanics_and_assembly_checks() {
+    for name in [
+        "oscillator",
+        "switch",
+        "asymmetric-oscillator",
+        "swimmer",
+        "led-flasher",
+        "stirrer",
+    ] {
+        let b = template_with(name, &[]);
+        assert!(
+            b.mechanics.findings.is_empty(),
+            "{name}: {:?}",
+            b.mechanics.findings
+        );
+        assert!(b.assembly.is_empty(), "{name}: {:?}", b.assembly);
+        assert!(b.mechanics.frame_deflection_mm <= b.mechanics.frame_deflection_allowed_mm);
+        assert!(b.mechanics.post_deflection_mm <= 0.3);
+        for a in &b.folded_report.actuators {
+            assert!(a.preload_n.abs() <= 0.01, "{name}: {a:?}");
+        }
+    }
+}
+
+#[test]
+fn check_fails_seeded_faults_with_exit_1_naming_the_part() {
+    for (name, set, want) in [
+        (
+            "swimmer",
+            "parts.frame.slot_length_mm=9",
+            "[slot-fit] paddle",
+        ),
+        (
+            "oscillator",
+            "parts.frame.wall_box_depth_mm=0",
+            "[frame-stiffness] frame",
+        ),
+        (
+            "oscillator",
+            "parts.contact_left.box_depth_mm=0",
+            "[post-stiffness] contact_left",
+        ),
+    ] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_cutfold"))
+            .args(["check", &tpl(name), "--set", set])
+            .output()
+            .unwrap();
+        let text =
+            String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(1), "{name} {set}: {text}");
+        assert!(text.contains(want), "{name} {set}: {text}");
+    }
+    for name in ["oscillator", "swimmer", "stirrer"] {
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_cutfold"))
+            .args(["check", &tpl(name)])
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(0), "{name}");
+    }
+}
