@@ -85,8 +85,36 @@ pub struct Built {
     pub prediction: Prediction,
     /// Does the folded sheet hold: frame, posts, clamps.
     pub mechanics: crate::mechanics::Mechanics,
-    /// Assembly findings: parts through slots, symmetry.
+    /// Assembly findings: parts through slots, symmetry, faces passing
+    /// through each other in either stable state.
     pub assembly: Vec<crate::fab::drc::Finding>,
+    /// Where the beam is in the folded state, for the stable states.
+    pub beam: BeamPose,
+    /// The two stable states in 3-D.
+    pub states: Vec<crate::states::StableState>,
+}
+
+/// The clamped beam in the folded state.
+#[derive(Clone, Debug)]
+pub struct BeamPose {
+    /// Sheet face index of the beam strip.
+    pub face: usize,
+    /// Flat point of the root clamp (mid-width), sheet mm.
+    pub root_flat: Point,
+    /// Flat unit direction along the beam from the root clamp.
+    pub along_flat: kurbo::Vec2,
+    /// Folded root clamp point, mm.
+    pub root: DVec3,
+    /// Folded unit vector along the beam.
+    pub dir: DVec3,
+    /// Unit normal of the beam plane (the buckling direction).
+    pub normal: DVec3,
+    /// Clamp span, mm.
+    pub span_mm: f64,
+    /// Free flat length between the clamps, mm.
+    pub flat_length_mm: f64,
+    /// Rise of the rest states the anchors are placed for, mm.
+    pub rise_mm: f64,
 }
 
 enum Kind {
@@ -324,7 +352,29 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             .fold(0.0, f64::max),
     });
     annotate(&mut sheet, design, &prediction, derived.switches);
-    let assembly = crate::assembly::check(&sheet, &folded, &resolved);
+    let q = frame.clamp_query();
+    let beam = BeamPose {
+        face: sheet
+            .face_index(&frame_name, q.beam_face)
+            .ok_or_else(|| BuildError::UnknownSite(format!("{frame_name}.{}", q.beam_face)))?,
+        root_flat: q.root_at,
+        along_flat: (q.along - q.root_at).normalize(),
+        root: clamp.root,
+        dir: clamp.dir,
+        normal: clamp.normal,
+        span_mm: clamp.span_mm,
+        flat_length_mm: frame.flat_length_mm,
+        rise_mm: ctx.rest_rise_mm,
+    };
+    let mut assembly = crate::assembly::check(&sheet, &folded, &resolved);
+    let span_names: Vec<(String, String)> =
+        spans.iter().map(|[a, b]| (a.clone(), b.clone())).collect();
+    let states = crate::states::stable_states(&sheet, &beam, &resolved, &span_names);
+    assembly.extend(crate::collide::check(
+        &sheet,
+        &states,
+        design.material.thickness_mm,
+    ));
     Ok(Built {
         design: design.clone(),
         parts: resolved,
@@ -342,6 +392,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         prediction,
         mechanics,
         assembly,
+        beam,
+        states,
     })
 }
 

@@ -20,6 +20,7 @@
 
 pub mod assembly;
 pub mod build;
+pub mod collide;
 pub mod components;
 pub mod compose;
 pub mod error;
@@ -32,6 +33,7 @@ pub mod model;
 pub mod panel;
 pub mod plot;
 pub mod sheet;
+pub mod states;
 pub mod study;
 pub mod template;
 

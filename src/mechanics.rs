@@ -354,7 +354,18 @@ pub fn analyse(inp: &Inputs) -> Mechanics {
     let frame_mm = compliance * load;
     let frame_allowed = FRAME_ALLOWED_FRACTION * inp.precompression_mm;
     let mut findings = Vec::new();
-    if frame_mm > frame_allowed {
+    if inp.precompression_mm <= 0.0 {
+        findings.push(Finding {
+            severity: Severity::Error,
+            rule: "frame-stiffness",
+            part: inp.frame_part.to_string(),
+            at_mm: (0.0, 0.0),
+            message: format!(
+                "the beam is not compressed: the folded clamp span {:.3} mm is not shorter than the strip (precompression {:.3} mm)",
+                inp.span_mm, inp.precompression_mm
+            ),
+        });
+    } else if frame_mm > frame_allowed {
         findings.push(Finding {
             severity: Severity::Error,
             rule: "frame-stiffness",

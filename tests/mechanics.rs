@@ -281,3 +281,68 @@ fn check_fails_seeded_faults_with_exit_1_naming_the_part() {
         assert_eq!(o.status.code(), Some(0), "{name}");
     }
 }
+
+#[test]
+fn a_contact_folded_onto_the_base_collides_with_it_in_both_states() {
+    let mut d = template::Design::reference();
+    let j = d
+        .joins
+        .iter_mut()
+        .find(|j| j.child.starts_with("contact_right"))
+        .unwrap();
+    j.fold_deg = 150.0;
+    let b = build::build(&d).unwrap();
+    let hits: Vec<_> = b
+        .assembly
+        .iter()
+        .filter(|f| f.rule == "collision")
+        .collect();
+    assert!(
+        hits.iter()
+            .any(|f| f.part.starts_with("contact_right") || f.message.contains("contact_right")),
+        "{hits:?}"
+    );
+    assert!(
+        hits.iter().any(|f| f.message.contains("frame.base")),
+        "{hits:?}"
+    );
+    for s in ["state_1", "state_2"] {
+        assert!(hits.iter().any(|f| f.message.contains(s)), "{s}: {hits:?}");
+    }
+    // The reference has none.
+    assert!(reference().assembly.is_empty());
+}
+
+#[test]
+fn the_beam_midpoint_sits_at_the_rise_either_side_of_the_span_line() {
+    for name in ["oscillator", "switch", "swimmer"] {
+        let b = template_with(name, &[]);
+        let h = b.folded_report.rise_mm;
+        assert_eq!(b.states.len(), 2);
+        let mut offs = Vec::new();
+        for st in &b.states {
+            let beam = st.faces.iter().find(|f| f.face == "beam").unwrap();
+            // The vertex nearest the span's midpoint, on the strip's edge.
+            let mid = b.beam.root + b.beam.dir * (b.beam.span_mm / 2.0);
+            let v = beam
+                .vertices
+                .iter()
+                .min_by(|p, q| {
+                    let d = |x: &DVec3| (*x - mid).dot(b.beam.dir).abs();
+                    d(p).total_cmp(&d(q))
+                })
+                .unwrap();
+            let off = (*v - mid).dot(b.beam.normal);
+            assert!(
+                (off.abs() - h).abs() < 0.05,
+                "{name} {}: {off} vs {h}",
+                st.name
+            );
+            offs.push(off);
+        }
+        assert!(
+            offs[0] * offs[1] < 0.0,
+            "{name}: both states on one side {offs:?}"
+        );
+    }
+}
