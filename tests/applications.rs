@@ -140,9 +140,12 @@ fn build_writes_the_folded_shape_and_a_build_sheet() {
     let obj = export::obj::to_string(&b);
     let v = obj.lines().filter(|l| l.starts_with("v ")).count();
     let f = obj.lines().filter(|l| l.starts_with("f ")).count();
-    assert_eq!(f, b.sheet.faces.len());
+    // Every face as triangles (holes respected).
+    let tris: usize = b.states[0].faces.iter().map(|f| f.triangles.len()).sum();
+    assert_eq!(f, tris);
+    assert!(f >= b.sheet.faces.len());
     for l in obj.lines().filter(|l| l.starts_with("f ")) {
-        for idx in l.split_whitespace().skip(1).take_while(|s| *s != "#") {
+        for idx in l.split_whitespace().skip(1) {
             let k: usize = idx.parse().unwrap();
             assert!(k >= 1 && k <= v);
         }

@@ -8,6 +8,7 @@
 pub mod buildsheet;
 pub mod dxf;
 pub mod fold;
+pub mod glb;
 pub mod json;
 pub mod obj;
 pub mod png;
@@ -165,7 +166,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), Error> {
 }
 
 /// Output formats, in the order they are written.
-pub const FORMATS: [&str; 7] = ["svg", "dxf", "fold", "json", "png", "obj", "md"];
+pub const FORMATS: [&str; 8] = ["svg", "dxf", "fold", "json", "png", "obj", "glb", "md"];
 
 /// Every output file of a build, as (file name, bytes): the cut plan for
 /// the profile, then each requested format (all when `formats` is empty).
@@ -197,6 +198,7 @@ pub fn render(
             "json" => json::to_string_with(built, plan, findings).into_bytes(),
             "png" => png::with_plan(built, plan, opts)?,
             "obj" => obj::to_string(built).into_bytes(),
+            "glb" => glb::to_bytes(built)?,
             _ => buildsheet::to_string(built).into_bytes(),
         };
         out.push((format!("{stem}.{f}"), bytes));

@@ -1,45 +1,83 @@
-//! The folded shape as a Wavefront OBJ: every face as a polygon in 3D (mm),
-//! grouped by part, so a viewer shows what the sheet becomes before it is
-//! cut. Arcs are flattened to 0.05 mm; holes are left out (OBJ polygons
-//! have none).
+//! The folded device in stable state 1 as a Wavefront OBJ (mm, z up):
+//! one `o` and one `g` per part with its faces as triangles (holes
+//! respected), and each actuator as an `l` line in its own object. No
+//! comment follows a record, and names are one token, so trimesh, assimp
+//! and other strict readers load it. The `.glb` holds both states.
 
 use crate::build::Built;
+use crate::states::StableState;
 use std::fmt::Write;
 
 /// Flattening tolerance for arcs in the 3D file, mm.
-pub const TOLERANCE_MM: f64 = 0.05;
+pub const TOLERANCE_MM: f64 = crate::states::TOLERANCE_MM;
 
-/// The OBJ text.
-pub fn to_string(built: &Built) -> String {
+/// A name as one OBJ token: letters, digits and `_` only.
+pub fn token(name: &str) -> String {
+    let s: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if s.is_empty() {
+        "unnamed".into()
+    } else {
+        s
+    }
+}
+
+fn num(v: f64) -> f64 {
+    let v = crate::geom::snap(v);
+    (v * 1e4).round() / 1e4 + 0.0
+}
+
+/// The OBJ text of one state.
+pub fn state_to_string(built: &Built, state: &StableState) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "# {} folded, cutfold {}; units mm, z up (the sheet's top side)",
-        built.design.design.name,
+        "# {} folded ({}), cutfold {}; units mm, z up (the sheet's top side)",
+        token(&built.design.design.name),
+        state.name,
         env!("CARGO_PKG_VERSION")
     );
+    let mut parts: Vec<&str> = state.faces.iter().map(|f| f.part.as_str()).collect();
+    parts.sort();
+    parts.dedup();
     let mut next = 1usize;
-    let mut current_part = String::new();
-    for (i, f) in built.sheet.faces.iter().enumerate() {
-        if f.part != current_part {
-            let _ = writeln!(s, "g {}", f.part);
-            current_part = f.part.clone();
+    for part in parts {
+        let t = token(part);
+        let _ = writeln!(s, "o {t}\ng {t}");
+        for f in state.faces.iter().filter(|f| f.part == part) {
+            for v in &f.vertices {
+                let _ = writeln!(s, "v {} {} {}", num(v.x), num(v.y), num(v.z));
+            }
+            for tri in &f.triangles {
+                let _ = writeln!(
+                    s,
+                    "f {} {} {}",
+                    next + tri[0] as usize,
+                    next + tri[1] as usize,
+                    next + tri[2] as usize
+                );
+            }
+            next += f.vertices.len();
         }
-        let pts = f.outline.flatten(TOLERANCE_MM);
-        for p in &pts {
-            let q = built.folded.point(i, *p);
-            let r = |v: f64| {
-                let v = crate::geom::snap(v);
-                (v * 1e4).round() / 1e4
-            };
-            let _ = writeln!(s, "v {} {} {}", r(q.x) + 0.0, r(q.y) + 0.0, r(q.z) + 0.0);
+    }
+    for (name, a, b) in &state.actuators {
+        let t = token(name);
+        let _ = writeln!(s, "o {t}\ng {t}");
+        for v in [a, b] {
+            let _ = writeln!(s, "v {} {} {}", num(v.x), num(v.y), num(v.z));
         }
-        let _ = write!(s, "f");
-        for k in 0..pts.len() {
-            let _ = write!(s, " {}", next + k);
-        }
-        let _ = writeln!(s, "  # {}.{}", f.part, f.name);
-        next += pts.len();
+        let _ = writeln!(s, "l {} {}", next, next + 1);
+        next += 2;
     }
     s
+}
+
+/// The OBJ text (stable state 1).
+pub fn to_string(built: &Built) -> String {
+    match built.states.first() {
+        Some(st) => state_to_string(built, st),
+        None => String::new(),
+    }
 }
