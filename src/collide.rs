@@ -1,9 +1,11 @@
 //! Faces passing through each other in a stable state, found with parry3d
 //! on the faces thickened to the film.
 //!
-//! Each face's triangles become thin prisms (the film thickness, centred
-//! on the face), shrunk by [`EDGE_MARGIN_MM`] at their edges so faces that
-//! only meet along a crease, a box corner or a glued edge do not count.
+//! Each face's triangles, shrunk by [`EDGE_MARGIN_MM`] at their edges so
+//! faces that only meet along a crease, a box corner or a glued edge do
+//! not count, are thickened to the film: two triangles collide when
+//! parry3d's distance between them is below the film thickness (each
+//! extends half of it either side).
 //! Faces that share a fold, and faces lying in one plane (laminated,
 //! glued or closed flaps: layers the folded model stacks at zero
 //! thickness), are not tested against each other.
@@ -14,13 +16,13 @@ use crate::states::StableState;
 use glam::DVec3;
 use parry3d::bounding_volume::{Aabb, BoundingVolume};
 use parry3d::math::{Pose, Vector};
-use parry3d::shape::ConvexPolyhedron;
+use parry3d::shape::Triangle;
 
 /// Distance each prism stops short of its triangle's edges, mm.
 pub const EDGE_MARGIN_MM: f64 = 0.2;
 
 struct Prism {
-    shape: ConvexPolyhedron,
+    shape: Triangle,
     aabb: Aabb,
     /// Unit normal and offset of its triangle's plane.
     plane: (DVec3, f64),
@@ -51,22 +53,18 @@ fn prisms(verts: &[DVec3], tris: &[[u32; 3]], thickness_mm: f64) -> Vec<Prism> {
             continue;
         }
         let k = (r - EDGE_MARGIN_MM) / r;
-        let half = n * (thickness_mm / 2.0);
-        let mut pts = Vec::with_capacity(6);
-        for p in [a, b, c] {
+        let v = |p: DVec3| {
             let q = inc + (p - inc) * k;
-            for s in [q + half, q - half] {
-                pts.push(Vector::new(s.x as f32, s.y as f32, s.z as f32));
-            }
-        }
-        if let Some(shape) = ConvexPolyhedron::from_convex_hull(&pts) {
-            let aabb = Aabb::from_points(pts.iter().copied());
-            out.push(Prism {
-                shape,
-                aabb,
-                plane: (n, n.dot(a)),
-            });
-        }
+            Vector::new(q.x as f32, q.y as f32, q.z as f32)
+        };
+        let shape = Triangle::new(v(a), v(b), v(c));
+        let pad = Vector::splat((thickness_mm / 2.0) as f32);
+        let aabb = Aabb::from_points([shape.a, shape.b, shape.c]);
+        out.push(Prism {
+            shape,
+            aabb: Aabb::new(aabb.mins - pad, aabb.maxs + pad),
+            plane: (n, n.dot(a)),
+        });
     }
     out
 }
@@ -151,8 +149,8 @@ pub fn check(sheet: &Sheet, states: &[StableState], thickness_mm: f64) -> Vec<Fi
                     solids[j].iter().any(|b| {
                         a.aabb.intersects(&b.aabb)
                             && !coplanar(a.plane, b.plane)
-                            && parry3d::query::intersection_test(&id, &a.shape, &id, &b.shape)
-                                .is_ok_and(|r| r.intersecting)
+                            && parry3d::query::distance(&id, &a.shape, &id, &b.shape)
+                                .is_ok_and(|r| (r.distance as f64) < thickness_mm)
                     })
                 });
                 if hit {

@@ -346,3 +346,18 @@ fn the_beam_midpoint_sits_at_the_rise_either_side_of_the_span_line() {
         );
     }
 }
+
+#[test]
+fn the_build_sheet_ties_what_the_geometry_needs() {
+    let md = cutfold::export::buildsheet::to_string(&reference());
+    assert!(
+        md.contains("tie 69.00 mm between the knots; the anchors are then 69.00 mm apart, so it is taut with no preload"),
+        "{md}"
+    );
+    let md = cutfold::export::buildsheet::to_string(&with(&["actuator.tie_length_mm=66.88"]));
+    assert!(md.contains("66.88 mm between knots"), "{md}");
+    assert!(
+        md.contains("a 2.12 mm stretch that preloads it by 0.612 N"),
+        "{md}"
+    );
+}
