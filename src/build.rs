@@ -335,7 +335,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             .unwrap_or(ctx.actuator_height_mm);
         post_inputs.push((name.clone(), *st, h));
     }
-    let mechanics = crate::mechanics::analyse(&crate::mechanics::Inputs {
+    let mut mechanics = crate::mechanics::analyse(&crate::mechanics::Inputs {
         youngs_modulus_mpa: design.material.youngs_modulus_mpa,
         thickness_mm: design.material.thickness_mm,
         frame_part: &frame_name,
@@ -366,6 +366,13 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         flat_length_mm: frame.flat_length_mm,
         rise_mm: ctx.rest_rise_mm,
     };
+    // Findings point at their part's first face in the flat sheet.
+    for f in &mut mechanics.findings {
+        if let Some(face) = sheet.faces.iter().find(|x| x.part == f.part) {
+            let c = face.outline.bounding_box().center();
+            f.at_mm = (c.x, c.y);
+        }
+    }
     let mut assembly = crate::assembly::check(&sheet, &folded, &resolved);
     let span_names: Vec<(String, String)> =
         spans.iter().map(|[a, b]| (a.clone(), b.clone())).collect();
