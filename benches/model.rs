@@ -36,6 +36,7 @@ fn bench(c: &mut Criterion) {
     });
     let derived = model::DerivedGeometry {
         actuator_length_mm: [inp.actuators[0].length_mm, inp.actuators[1].length_mm],
+        preload_n: [0.0, 0.0],
         switches: inp.switches,
         beam: inp.beam,
     };

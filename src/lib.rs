@@ -25,19 +25,24 @@
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
+pub mod assembly;
 pub mod build;
+pub mod collide;
 pub mod components;
 pub mod compose;
 pub mod error;
 pub mod export;
+pub mod finding;
 pub mod fab;
 pub mod folded;
 pub mod geom;
 pub mod input;
+pub mod mechanics;
 pub mod model;
 pub mod panel;
 pub mod plot;
 pub mod sheet;
+pub mod states;
 pub mod study;
 
 pub use build::{build, Built};

@@ -141,9 +141,12 @@ fn build_writes_the_folded_shape_and_a_build_sheet() {
     let obj = export::obj::to_string(&b);
     let v = obj.lines().filter(|l| l.starts_with("v ")).count();
     let f = obj.lines().filter(|l| l.starts_with("f ")).count();
-    assert_eq!(f, b.sheet.faces.len());
+    // Every face as triangles (holes respected).
+    let tris: usize = b.states[0].faces.iter().map(|f| f.triangles.len()).sum();
+    assert_eq!(f, tris);
+    assert!(f >= b.sheet.faces.len());
     for l in obj.lines().filter(|l| l.starts_with("f ")) {
-        for idx in l.split_whitespace().skip(1).take_while(|s| *s != "#") {
+        for idx in l.split_whitespace().skip(1) {
             let k: usize = idx.parse().unwrap();
             assert!(k >= 1 && k <= v);
         }
@@ -170,7 +173,8 @@ proptest! {
         fence in 0.0f64..4.0,
         fin in 4.0f64..14.0,
         bumper in 0.0f64..8.0,
-        stab_w in 8.0f64..18.0,
+        // The top stabilizers sit on the 14 mm end edges beside the tongues.
+        stab_w in 8.0f64..14.0,
     ) {
         let sets = [
             format!("parts.paddle.blade_width_mm={blade}"),

@@ -26,6 +26,8 @@ fn component_drawings_are_current() {
         actuator_length_mm: [69.0, 69.0],
         thickness_mm: 0.127,
         actuator_height_mm: BeamFrame::default().centre_height_mm(),
+        // The reference geometry's apex, |w_rise| (the paper's 2.12 mm).
+        rest_rise_mm: 2.12,
     };
     let dir = std::path::Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/docs/img"));
     let bless = std::env::var_os("CUTFOLD_BLESS").is_some();

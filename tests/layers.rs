@@ -12,19 +12,26 @@ use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The layers, lowest first. Data flows up this list: a template is read
-/// (`input`), turned into parts (`components`) joined into a net
-/// (`compose`, `sheet`), folded, predicted (`model`), built, planned for a
-/// machine (`fab`), written (`export`), placed on stock (`panel`) and
-/// studied (`study`, `plot`).
+/// (`input`), turned into parts (`components`, whose structures the
+/// `mechanics` check reads) joined into a net (`compose`, `sheet`), folded,
+/// predicted (`model`), posed in its stable states and checked for
+/// assembly and collisions, built, planned for a machine (`fab`), written
+/// (`export`), placed on stock (`panel`) and studied (`study`, `plot`).
+/// Every check reports a `finding`.
 const LAYERS: &[&str] = &[
     "error",
     "input",
     "geom",
     "sheet",
+    "finding",
+    "mechanics",
     "compose",
     "components",
     "folded",
     "model",
+    "states",
+    "assembly",
+    "collide",
     "build",
     "fab",
     "export",

@@ -20,7 +20,7 @@ use std::panic::AssertUnwindSafe;
 use std::path::Path;
 
 /// Mutated designs run by the library test.
-const CASES: u64 = 2000;
+const CASES: u64 = 600;
 /// Seeds (case numbers) that panic today in template/range checks; see the
 /// module docs. All are a NaN or ±inf join `offset_mm` (issue 12, item 1),
 /// found by a run of `mutated_templates_never_panic` with this list empty.

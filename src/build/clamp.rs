@@ -1,20 +1,30 @@
-//! Where the beam is clamped, read off the folded sheet through the faces
-//! the beam's part marks with roles.
+//! Where the beam is clamped, read off the folded sheet through what the
+//! beam's part marks: the beam face and the far clamp wall by role, the
+//! clamp line by two sites on the beam.
 
 use crate::components::BeamRole;
 use crate::error::BuildError;
 use crate::folded::Folded;
 use crate::sheet::{FaceRole, Sheet};
 use glam::DVec3;
+use kurbo::Point;
 
 /// The beam's clamps in the folded state.
 pub(super) struct Clamp {
+    /// Sheet face index of the beam strip.
+    pub beam_face: usize,
+    /// Flat root clamp point (mid-width), sheet mm.
+    pub root_flat: Point,
+    /// Flat unit direction along the beam from the root clamp.
+    pub along_flat: kurbo::Vec2,
     /// Root clamp point at mid-width of the strip, mm.
     pub root: DVec3,
     /// Unit vector along the beam from the root clamp.
     pub dir: DVec3,
-    /// Distance from the root clamp along the beam to wall 2's plane: the
-    /// clamp span the walls give the beam, mm.
+    /// Unit normal of the beam's plane (the direction it buckles in).
+    pub normal: DVec3,
+    /// Distance from the root clamp along the beam to the far clamp's
+    /// plane: the clamp span the walls give the beam, mm.
     pub span_mm: f64,
 }
 
@@ -24,38 +34,28 @@ pub(super) fn clamp_geometry(
     frame: &str,
     params: &BeamRole,
 ) -> Result<Clamp, BuildError> {
+    let missing = |what: String| BuildError::Parameter {
+        key: format!("parts.{frame}"),
+        message: format!("the part that holds the beam marks no {what}"),
+    };
     let face = |role: FaceRole| {
         sheet
             .face_with_role(frame, role)
-            .ok_or_else(|| BuildError::Parameter {
-                key: format!("parts.{frame}"),
-                message: format!("the part that holds the beam marks no {role:?} face"),
-            })
+            .ok_or_else(|| missing(format!("{role:?} face")))
     };
     let beam = face(FaceRole::Beam)?;
-    let root_tab = face(FaceRole::BeamRootTab)?;
-    let wall2 = face(FaceRole::FarClampWall)?;
-    let fold = sheet
-        .folds
-        .iter()
-        .find(|f| f.faces.contains(&beam) && f.faces.contains(&root_tab))
-        .ok_or_else(|| BuildError::Parameter {
-            key: format!("parts.{frame}"),
-            message: "the beam has no fold with its root tab to clamp it".into(),
-        })?;
-    let root = folded.point(beam, fold.a.midpoint(fold.b));
-    // Beam axis: across the root fold, into the beam face (whichever way
-    // the part was turned on the sheet), folded.
-    let mid = fold.a.midpoint(fold.b);
-    let along = (fold.b - fold.a).normalize();
-    let mut across = kurbo::Vec2::new(-along.y, along.x);
-    if !sheet.faces[beam].outline.contains(mid + across * 0.01) {
-        across = -across;
-    }
-    let tip = folded.point(beam, mid + across * params.flat_length_mm);
-    let dir = (tip - root).normalize();
-    let n2 = folded.normal(wall2);
-    let p2 = folded.point(wall2, sheet.faces[wall2].outline.vertices[0].p);
+    let far = face(FaceRole::FarClampWall)?;
+    let site = |name: &str| {
+        sheet
+            .site(&format!("{frame}.{name}"))
+            .map(|s| s.at)
+            .ok_or_else(|| missing(format!("{name} site")))
+    };
+    let (root_flat, along) = (site(params.clamp_sites[0])?, site(params.clamp_sites[1])?);
+    let root = folded.point(beam, root_flat);
+    let dir = (folded.point(beam, along) - root).normalize();
+    let n2 = folded.normal(far);
+    let p2 = folded.point(far, sheet.faces[far].outline.vertices[0].p);
     let denom = n2.dot(dir);
     if denom.abs() < 1e-9 {
         return Err(BuildError::Parameter {
@@ -64,8 +64,12 @@ pub(super) fn clamp_geometry(
         });
     }
     Ok(Clamp {
+        beam_face: beam,
+        root_flat,
+        along_flat: (along - root_flat).normalize(),
         root,
         dir,
+        normal: folded.normal(beam),
         span_mm: (n2.dot(p2 - root) / denom).abs(),
     })
 }

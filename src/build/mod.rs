@@ -11,7 +11,8 @@
 
 mod clamp;
 
-use crate::components::{self, ActuatorTie, AnyComponent, BeamRole, Context};
+use crate::components::{self, ActuatorTie, AnyComponent, BeamRole, Context, Structure};
+pub use crate::states::BeamPose;
 use crate::compose::{Assembly, Part};
 use crate::error::BuildError;
 use crate::folded::Folded;
@@ -32,9 +33,21 @@ pub struct ActuatorSpan {
     pub from: String,
     /// Site at the contact end.
     pub to: String,
-    /// Distance between the anchors in the folded state, mm.
+    /// Distance between the anchors in the folded state with the beam in
+    /// the rest state that makes this actuator taut, mm.
     pub length_mm: f64,
+    /// Length tied between the knots, mm (`actuator.length_mm` unless
+    /// `actuator.tie_length_mm` says otherwise).
+    pub tie_length_mm: f64,
+    /// Anchor distance minus tied length, mm (positive: stretched).
+    pub stretch_mm: f64,
+    /// Tension at rest from that stretch, −k × stretch, N (0 when the
+    /// actuator is tied to the anchor distance).
+    pub preload_n: f64,
 }
+
+/// Stretches smaller than this are coordinate rounding, mm.
+pub const STRETCH_NOISE_MM: f64 = 1e-6;
 
 /// Quantities read off the folded sheet.
 #[derive(Clone, Debug, Serialize)]
@@ -72,6 +85,16 @@ pub struct Built {
     pub prediction: Prediction,
     /// Period band and sensitivities from the declared tolerances.
     pub tolerance: model::tolerance::Analysis,
+    /// Does the folded sheet hold: frame, posts, clamps (the first
+    /// oscillator's).
+    pub mechanics: crate::mechanics::Mechanics,
+    /// Assembly findings: parts through slots, symmetry, faces passing
+    /// through each other in either stable state.
+    pub assembly: Vec<crate::finding::Finding>,
+    /// Where the first oscillator's beam is in the folded state.
+    pub beam: BeamPose,
+    /// The two stable states in 3-D.
+    pub states: Vec<crate::states::StableState>,
     /// Every oscillator of a design made of several (the first is the one
     /// `inputs` and `prediction` describe); empty for a single one.
     pub oscillators: Vec<Oscillator>,
@@ -88,6 +111,17 @@ fn at_key(key: String, e: BuildError) -> BuildError {
             message: e.to_string(),
         },
     }
+}
+
+/// Arch rise the layout places the anchors for, mm: the model's apex
+/// |w_rise| for the beam's nominal geometry (see [`crate::model::beam`]).
+fn rest_rise_mm(beam: &BeamRole) -> f64 {
+    let g = BeamGeometry {
+        span_mm: beam.span_mm,
+        flat_length_mm: beam.flat_length_mm,
+        ..BeamGeometry::REFERENCE
+    };
+    -model::beam::snap_from_geometry(&g).w_rise_mm
 }
 
 /// Shortest actuator a design may tie, mm (the shortest CSCP the model's
@@ -111,6 +145,10 @@ pub struct Oscillator {
     pub prediction: Prediction,
     /// Its period band and sensitivities.
     pub tolerance: model::tolerance::Analysis,
+    /// Does its folded sheet hold.
+    pub mechanics: crate::mechanics::Mechanics,
+    /// Where its beam is.
+    pub beam: BeamPose,
 }
 
 /// Builds the sheet and its prediction.
@@ -156,16 +194,19 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     let ctx_of = |part: &str| {
         let d = design.sections_for(part);
         let a = &d.actuator;
+        let beam = &beam_of(part).1;
         Context {
             actuator_length_mm: [a.length_mm, a.second_length_mm.unwrap_or(a.length_mm)],
             thickness_mm: d.material.thickness_mm,
-            actuator_height_mm: beam_of(part).1.centre_height_mm,
+            actuator_height_mm: beam.centre_height_mm,
+            rest_rise_mm: d.beam.w_rise_mm.map_or_else(|| rest_rise_mm(beam), |w| -w),
         }
     };
     let mut built_parts: BTreeMap<String, Part> = BTreeMap::new();
     let mut resolved: BTreeMap<String, serde_json::Value> = BTreeMap::new();
     let mut ties: Vec<(String, Vec<ActuatorTie>)> = Vec::new();
     let mut led = [0usize; 2];
+    let mut structures: Vec<(String, Structure)> = Vec::new();
     // The first beam's part first: it is the root of the sheet.
     parts.sort_by_key(|(n, _)| *n != primary.0);
     for (name, c) in &parts {
@@ -179,6 +220,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         }
         led[0] += role.led_sites[0];
         led[1] += role.led_sites[1];
+        structures.push((name.clone(), c.structure(&ctx)));
         built_parts.insert(name.clone(), c.build(&ctx));
     }
 
@@ -261,22 +303,15 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     })?;
     let folded = Folded::fold(&sheet);
 
-    // The folded net holds each beam straight and unbuckled; once clamped
-    // its centre sits midway between the clamps, on the clamp line.
+    // The folded net holds each beam straight; once clamped and buckled its
+    // centre sits midway between the clamps, off the clamp line by the
+    // rise. An actuator is tied in the rest state that makes it taut: the
+    // arch bowed away from its contact.
     let mut clamps = BTreeMap::new();
-    let mut centres = BTreeMap::new();
     for (name, beam) in &beams {
-        let c = clamp_geometry(&sheet, &folded, name, beam)?;
-        centres.insert(
-            format!("{name}.{}", beam.centre_site),
-            c.root + c.dir * (c.span_mm / 2.0),
-        );
-        clamps.insert(name.clone(), c);
+        clamps.insert(name.clone(), clamp_geometry(&sheet, &folded, name, beam)?);
     }
     let site3 = |name: &str| -> Result<DVec3, BuildError> {
-        if let Some(p) = centres.get(name) {
-            return Ok(*p);
-        }
         let s = sheet
             .site(name)
             .ok_or_else(|| BuildError::UnknownSite(name.to_string()))?;
@@ -284,12 +319,34 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
     };
     let mut oscillators = Vec::new();
     for (name, beam) in &beams {
+        let clamp = &clamps[name];
+        let sections = design.sections_for(name);
+        let ctx = ctx_of(name);
+        let a = &sections.actuator;
+        let centre_site = format!("{name}.{}", beam.centre_site);
+        let mid = clamp.root + clamp.dir * (clamp.span_mm / 2.0);
+        let at_rest = |other: DVec3| -> DVec3 {
+            let side = clamp.normal.dot(other - mid).signum();
+            mid - clamp.normal * (side * ctx.rest_rise_mm)
+        };
+        let tie_lengths = [
+            a.tie_length_mm.unwrap_or(ctx.actuator_length_mm[0]),
+            a.second_tie_length_mm
+                .or(a.tie_length_mm.filter(|_| a.second_length_mm.is_none()))
+                .unwrap_or(ctx.actuator_length_mm[1]),
+        ];
         let mut actuators = Vec::new();
         for (part, [from, to]) in &spans {
             if beam_of(part).0 != *name {
                 continue;
             }
-            let d = site3(from)?.distance(site3(to)?);
+            let (p, q) = (site3(from)?, site3(to)?);
+            let (p, q) = match (from == &centre_site, to == &centre_site) {
+                (true, _) => (at_rest(q), q),
+                (_, true) => (p, at_rest(p)),
+                _ => (p, q),
+            };
+            let d = p.distance(q);
             if d < MIN_ACTUATOR_MM {
                 return Err(BuildError::Parameter {
                     key: format!("parts.{part}.spans"),
@@ -298,10 +355,22 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                     ),
                 });
             }
+            let tie = tie_lengths[actuators.len().min(1)];
+            // The layout snaps coordinates to a fine grid; a stretch below
+            // that is the grid, not the tie (it would make the period jitter).
+            let stretch = if (d - tie).abs() < STRETCH_NOISE_MM {
+                0.0
+            } else {
+                d - tie
+            };
+            let k_n_per_mm = a.stiffness_n_per_mm * a.reference_length_mm / tie;
             actuators.push(ActuatorSpan {
                 from: from.clone(),
                 to: to.clone(),
                 length_mm: d,
+                tie_length_mm: tie,
+                stretch_mm: stretch,
+                preload_n: -k_n_per_mm * stretch,
             });
         }
         if actuators.is_empty() {
@@ -312,8 +381,7 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
                 ),
             });
         }
-        let sections = design.sections_for(name);
-        let clamp_span = clamps[name].span_mm;
+        let clamp_span = clamp.span_mm;
         let geometry = BeamGeometry {
             span_mm: clamp_span,
             flat_length_mm: beam.flat_length_mm,
@@ -321,19 +389,79 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             thickness_mm: sections.material.thickness_mm,
             youngs_modulus_mpa: sections.material.youngs_modulus_mpa,
         };
-        let l1 = actuators[0].length_mm;
-        let l2 = actuators.get(1).map_or(l1, |s| s.length_mm);
+        let a1 = &actuators[0];
+        let a2 = actuators.get(1).unwrap_or(a1);
         let derived = DerivedGeometry {
-            actuator_length_mm: [l1, l2],
+            actuator_length_mm: [a1.tie_length_mm, a2.tie_length_mm],
+            preload_n: [a1.preload_n, a2.preload_n],
             switches: beam.switches.min(actuators.len() as u32),
             beam: geometry,
         };
         let inputs = model::resolve(sections, &derived);
         let prediction = model::predict(&inputs);
         let tolerance = model::tolerance::analyse(sections, &derived);
+        // The mechanics of this oscillator: its frame and its posts.
+        let prefix = design.prefix_of(name);
+        let frame = structures.iter().find_map(|(n, s)| match s {
+            Structure::Frame(f) if n == name => Some(*f),
+            _ => None,
+        });
+        let posts: Vec<(String, crate::mechanics::PostStructure, f64)> = structures
+            .iter()
+            .filter(|(n, _)| design.prefix_of(n) == prefix)
+            .filter_map(|(n, s)| match s {
+                Structure::Post(st) => {
+                    let h = site3(&format!("{n}.tie")).map_or(ctx.actuator_height_mm, |p| p.z);
+                    Some((n.clone(), *st, h))
+                }
+                _ => None,
+            })
+            .collect();
+        let mut mechanics = match frame {
+            Some(frame) => crate::mechanics::analyse(&crate::mechanics::Inputs {
+                youngs_modulus_mpa: sections.material.youngs_modulus_mpa,
+                thickness_mm: sections.material.thickness_mm,
+                frame_part: name,
+                frame,
+                span_mm: clamp_span,
+                beam_width_mm: beam.width_mm,
+                precompression_mm: geometry.precompression_mm(),
+                beam_height_mm: clamp.root.z,
+                posts,
+                post_load_n: inputs
+                    .halves
+                    .iter()
+                    .map(|h| h.n_n + h.preload_n)
+                    .fold(0.0, f64::max),
+            }),
+            None => {
+                return Err(BuildError::Parameter {
+                    key: format!("parts.{name}"),
+                    message: "the part that holds the beam says nothing of its frame's structure, so the frame cannot be checked".into(),
+                })
+            }
+        };
+        // Findings point at their part's first face in the flat sheet.
+        for f in &mut mechanics.findings {
+            if let Some(face) = sheet.faces.iter().find(|x| x.part == f.part) {
+                let c = face.outline.bounding_box().center();
+                f.at_mm = (c.x, c.y);
+            }
+        }
+        let pose = BeamPose {
+            face: clamp.beam_face,
+            root_flat: clamp.root_flat,
+            along_flat: clamp.along_flat,
+            root: clamp.root,
+            dir: clamp.dir,
+            normal: clamp.normal,
+            span_mm: clamp.span_mm,
+            flat_length_mm: beam.flat_length_mm,
+            rise_mm: ctx.rest_rise_mm,
+        };
         oscillators.push(Oscillator {
             part: name.clone(),
-            prefix: design.prefix_of(name).to_string(),
+            prefix: prefix.to_string(),
             folded_report: FoldedReport {
                 clamp_span_mm: clamp_span,
                 actuators,
@@ -345,10 +473,25 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
             inputs,
             prediction,
             tolerance,
+            mechanics,
+            beam: pose,
         });
     }
     let first = oscillators[0].clone();
     annotate(&mut sheet, design, &oscillators);
+    let mut assembly = crate::assembly::check(&sheet, &folded, &resolved);
+    let span_names: Vec<(String, String)> = first
+        .folded_report
+        .actuators
+        .iter()
+        .map(|a| (a.from.clone(), a.to.clone()))
+        .collect();
+    let states = crate::states::stable_states(&sheet, &first.beam, &resolved, &span_names);
+    assembly.extend(crate::collide::check(
+        &sheet,
+        &states,
+        design.material.thickness_mm,
+    ));
     let mut folded_report = first.folded_report;
     folded_report.led_sites = led[0] + led[1];
     folded_report.led_arrays = led;
@@ -361,6 +504,10 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         inputs: first.inputs,
         prediction: first.prediction,
         tolerance: first.tolerance,
+        mechanics: first.mechanics,
+        assembly,
+        beam: first.beam,
+        states,
         oscillators: if oscillators.len() > 1 {
             oscillators
         } else {

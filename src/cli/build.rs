@@ -13,7 +13,7 @@ pub fn run(args: &BuildArgs) -> Result<u8, Fail> {
     let stock_mm = stock(args.stock.as_deref())?;
     let built = load(&args.design)?;
     let (plan, findings) =
-        cutfold::fab::drc::gate(&built.sheet, &prof, stock_mm).map_err(Fail::design)?;
+        cutfold::fab::drc::gate(&built, &prof, stock_mm).map_err(Fail::design)?;
     let opts = export::Options {
         profile: prof,
         preview: false,

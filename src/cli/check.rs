@@ -14,7 +14,7 @@ pub fn run(args: &CheckArgs) -> Result<u8, Fail> {
     let design = input::load_with(&source, &frags, &args.design.sets).map_err(Fail::input)?;
     let origins = Origins::new(&source, &frags, &args.design.sets).map_err(Fail::input)?;
     let findings: Vec<Finding> = match cutfold::build::build(&design) {
-        Ok(built) => drc::check_all(&built.sheet, &prof, stock_mm).1,
+        Ok(built) => drc::check_built(&built, &prof, stock_mm).1,
         // Overlapping parts are a finding like any other.
         Err(BuildError::Overlap(o)) => vec![Finding::overlap(&o)],
         Err(e) => return Err(Fail::from_build(&origins, e)),

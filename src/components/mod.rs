@@ -24,6 +24,10 @@ pub struct Context {
     /// Height of the actuators above the base in the assembled state, mm
     /// (set by the part that holds the beam, read by the contacts).
     pub actuator_height_mm: f64,
+    /// Arch rise of the beam's rest state, mm (positive): the layout places
+    /// the anchors for it (set by the build from the beam frame or a
+    /// measured `beam.w_rise_mm`).
+    pub rest_rise_mm: f64,
 }
 
 /// The bistable beam a part holds (the beam frame does).
@@ -42,6 +46,24 @@ pub struct BeamRole {
     /// so the build places this site midway between the clamps rather than
     /// on the flat strip.
     pub centre_site: &'static str,
+    /// Sites on the beam face at the root clamp and further along the
+    /// beam axis: the clamp line.
+    pub clamp_sites: [&'static str; 2],
+    /// Nominal clamp span the part lays out, mm (the rest-state rise the
+    /// anchors are placed for follows from it and the flat length).
+    pub span_mm: f64,
+}
+
+/// What a part is to the mechanics check of the folded sheet.
+#[derive(Clone, Debug, Default)]
+pub enum Structure {
+    /// Nothing the check needs.
+    #[default]
+    None,
+    /// The frame that holds the beam.
+    Frame(crate::mechanics::FrameStructure),
+    /// A contact post the actuator pulls on.
+    Post(crate::mechanics::PostStructure),
 }
 
 /// One actuator a part ties: from one site to another, through tie holes.
@@ -80,6 +102,10 @@ pub trait Component: Sized + DeserializeOwned + Default + serde::Serialize + 'st
     fn role(&self) -> Role {
         Role::default()
     }
+    /// What the part is to the mechanics check (default: nothing).
+    fn structure(&self, _ctx: &Context) -> Structure {
+        Structure::None
+    }
 }
 
 /// A component read from a template, whatever its kind.
@@ -92,6 +118,8 @@ pub trait AnyComponent {
     fn build(&self, ctx: &Context) -> Part;
     /// See [`Component::role`].
     fn role(&self) -> Role;
+    /// See [`Component::structure`].
+    fn structure(&self, ctx: &Context) -> Structure;
     /// Its parameters with every default filled in, and its `kind`.
     fn params_json(&self) -> serde_json::Value;
 }
@@ -108,6 +136,9 @@ impl<C: Component> AnyComponent for C {
     }
     fn role(&self) -> Role {
         Component::role(self)
+    }
+    fn structure(&self, ctx: &Context) -> Structure {
+        Component::structure(self, ctx)
     }
     fn params_json(&self) -> serde_json::Value {
         let mut v = serde_json::to_value(self).unwrap_or(serde_json::Value::Null);

@@ -9,6 +9,7 @@ pub mod buildsheet;
 pub mod curves;
 pub mod dxf;
 pub mod fold;
+pub mod glb;
 pub mod json;
 pub mod obj;
 pub mod png;
@@ -135,19 +136,22 @@ pub enum Format {
     Png,
     /// The folded shape (OBJ).
     Obj,
+    /// Both stable states in 3-D (glTF binary).
+    Glb,
     /// Markdown build sheet.
     Md,
 }
 
 impl Format {
     /// Every format, in the order they are written.
-    pub const ALL: [Format; 7] = [
+    pub const ALL: [Format; 8] = [
         Format::Svg,
         Format::Dxf,
         Format::Fold,
         Format::Json,
         Format::Png,
         Format::Obj,
+        Format::Glb,
         Format::Md,
     ];
 
@@ -161,6 +165,7 @@ impl Format {
             Format::Json => "json",
             Format::Png => "png",
             Format::Obj => "obj",
+            Format::Glb => "glb",
             Format::Md => "md",
         }
     }
@@ -184,7 +189,7 @@ impl std::str::FromStr for Format {
 /// Design-rule errors are not checked here: see [`crate::fab::drc`].
 pub fn render_all(built: &Built, opts: &Options) -> Result<Vec<(String, Vec<u8>)>, Error> {
     let plan = crate::fab::plan(&built.sheet, &opts.profile)?;
-    let findings = crate::fab::drc::check(&built.sheet, &opts.profile, None);
+    let findings = crate::fab::drc::check_design(built, &opts.profile, None);
     render(built, &plan, &findings, opts)
 }
 
@@ -214,6 +219,7 @@ pub fn render(
             Format::Json => json::to_string_with(built, plan, findings).into_bytes(),
             Format::Png => png::with_plan(built, plan, opts)?,
             Format::Obj => obj::to_string(built).into_bytes(),
+            Format::Glb => glb::to_bytes(built)?,
             Format::Md => buildsheet::to_string(built).into_bytes(),
         };
         out.push((format!("{stem}.{}", f.extension()), bytes));

@@ -2,108 +2,11 @@
 //! hand. Each finding names the component and a location in mm; errors
 //! stop a build, warnings go in the report.
 
+pub use crate::finding::{Finding, Rule, Severity};
 use super::{Profile, What};
-use crate::error::Overlap;
 use crate::geom::{point_segment_distance, Contour};
 use crate::sheet::{EdgeKind, Sheet};
 use kurbo::Point;
-use serde::Serialize;
-
-/// How bad a finding is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Severity {
-    /// The sheet cannot be made as drawn.
-    Error,
-    /// It can, but check this.
-    Warning,
-}
-
-/// The rule a finding breaks.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Rule {
-    /// A fold that runs through a hole.
-    FoldCrossesHole,
-    /// A fold that ends inside the sheet.
-    FoldEnd,
-    /// A hole that is not inside its face.
-    HoleOutsideFace,
-    /// A hole too small for the kerf, or a contour the kerf cannot offset.
-    Kerf,
-    /// A feature narrower than the profile's minimum.
-    NarrowFeature,
-    /// A cut contour that does not close.
-    OpenContour,
-    /// Two faces overlap in the flat layout.
-    Overlap,
-    /// A contour that crosses itself.
-    SelfIntersection,
-    /// The sheet does not fit the stock.
-    Stock,
-    /// Too little film between a hole and its face's edge.
-    ThinBridge,
-}
-
-impl Rule {
-    /// The rule's name in reports (`open-contour`, `narrow-feature`, ...).
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Rule::FoldCrossesHole => "fold-crosses-hole",
-            Rule::FoldEnd => "fold-end",
-            Rule::HoleOutsideFace => "hole-outside-face",
-            Rule::Kerf => "kerf",
-            Rule::NarrowFeature => "narrow-feature",
-            Rule::OpenContour => "open-contour",
-            Rule::Overlap => "overlap",
-            Rule::SelfIntersection => "self-intersection",
-            Rule::Stock => "stock",
-            Rule::ThinBridge => "thin-bridge",
-        }
-    }
-}
-
-impl std::fmt::Display for Rule {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl PartialEq<&str> for Rule {
-    fn eq(&self, other: &&str) -> bool {
-        self.name() == *other
-    }
-}
-
-/// One finding.
-#[derive(Clone, Debug, Serialize)]
-pub struct Finding {
-    /// Error or warning.
-    pub severity: Severity,
-    /// The rule it breaks.
-    pub rule: Rule,
-    /// Component (part instance) it concerns.
-    pub part: String,
-    /// Where, in sheet mm.
-    pub at_mm: (f64, f64),
-    /// What is wrong, with numbers.
-    pub message: String,
-}
-
-impl Finding {
-    /// The finding for two faces that overlap in the flat layout.
-    #[must_use]
-    pub fn overlap(o: &Overlap) -> Finding {
-        Finding {
-            severity: Severity::Error,
-            rule: Rule::Overlap,
-            part: o.part().to_string(),
-            at_mm: o.at_mm,
-            message: o.to_string(),
-        }
-    }
-}
 
 /// The design-rule check found errors: the sheet must not be cut.
 #[derive(Clone, Debug, thiserror::Error)]
@@ -121,14 +24,16 @@ pub struct Failed {
     pub errors: Vec<Finding>,
 }
 
-/// The cut plan and the findings when the sheet may be cut (warnings
-/// only), else the error findings.
+/// The cut plan and the findings when the design may be cut (warnings
+/// only), else the error findings: the sheet's rules and the folded
+/// device's (mechanics, assembly).
 pub fn gate(
-    sheet: &Sheet,
+    built: &crate::build::Built,
     profile: &Profile,
     stock_mm: Option<(f64, f64)>,
 ) -> Result<(super::Plan, Vec<Finding>), Failed> {
-    let (plan, findings) = check_all(sheet, profile, stock_mm);
+    let sheet = &built.sheet;
+    let (plan, findings) = check_built(built, profile, stock_mm);
     let errors: Vec<Finding> = findings
         .iter()
         .filter(|f| f.severity == Severity::Error)
@@ -144,19 +49,6 @@ pub fn gate(
     }
 }
 
-impl std::fmt::Display for Finding {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let sev = match self.severity {
-            Severity::Error => "error",
-            Severity::Warning => "warning",
-        };
-        write!(
-            f,
-            "{sev} [{}] {} at ({:.2}, {:.2}) mm: {}",
-            self.rule, self.part, self.at_mm.0, self.at_mm.1, self.message
-        )
-    }
-}
 
 fn seg_intersect(a: Point, b: Point, c: Point, d: Point) -> Option<Point> {
     let r = b - a;
@@ -507,6 +399,35 @@ fn nearest_part(sheet: &Sheet, p: Point) -> String {
         }
     }
     best.1
+}
+
+/// The sheet's checks plus the folded device's: the mechanics findings
+/// (frame, posts, clamps) and the assembly findings of the build.
+pub fn check_design(
+    built: &crate::build::Built,
+    profile: &Profile,
+    stock_mm: Option<(f64, f64)>,
+) -> Vec<Finding> {
+    let mut out = check(&built.sheet, profile, stock_mm);
+    out.extend(device_findings(built));
+    out
+}
+
+/// [`check_all`] plus the folded device's findings (see [`check_design`]).
+pub fn check_built(
+    built: &crate::build::Built,
+    profile: &Profile,
+    stock_mm: Option<(f64, f64)>,
+) -> (Option<super::Plan>, Vec<Finding>) {
+    let (plan, mut findings) = check_all(&built.sheet, profile, stock_mm);
+    findings.extend(device_findings(built));
+    (plan, findings)
+}
+
+fn device_findings(built: &crate::build::Built) -> Vec<Finding> {
+    let mut out = built.mechanics.findings.clone();
+    out.extend(built.assembly.iter().cloned());
+    out
 }
 
 #[cfg(test)]

@@ -127,6 +127,17 @@ pub fn check(d: &Design) -> Result<(), Invalid> {
         500.0,
         "mm",
     )?;
+    for (key, v) in [
+        ("actuator.tie_length_mm", d.actuator.tie_length_mm),
+        (
+            "actuator.second_tie_length_mm",
+            d.actuator.second_tie_length_mm,
+        ),
+    ] {
+        if let Some(l) = v {
+            check_range(key, l, 10.0, 500.0, "mm")?;
+        }
+    }
     if let Some(l) = d.actuator.second_length_mm {
         check_range("actuator.second_length_mm", l, 10.0, 500.0, "mm")?;
     }

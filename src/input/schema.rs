@@ -259,9 +259,17 @@ impl Default for Environment {
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
 pub struct Actuator {
-    /// Length between tie points in the assembled state, mm. The layout
-    /// places the contacts so the anchors are this far apart.
+    /// Tied length between the knots, mm. The layout places the contacts
+    /// so the anchors are this far apart with the beam in the rest state
+    /// that makes the actuator taut: tied at this length it has no preload.
     pub length_mm: f64,
+    /// Length actually tied when it differs from the layout's `length_mm`,
+    /// mm: the stretch (anchor distance minus this) is a preload of
+    /// −k × stretch that the model takes into the force balance.
+    pub tie_length_mm: Option<f64>,
+    /// Same for switch 2 (defaults to `tie_length_mm` when both actuators
+    /// share one length), mm.
+    pub second_tie_length_mm: Option<f64>,
     /// Length of switch 2's actuator when it differs (asymmetric
     /// oscillator), mm.
     pub second_length_mm: Option<f64>,
@@ -283,6 +291,8 @@ impl Default for Actuator {
     fn default() -> Self {
         Actuator {
             length_mm: 69.0,
+            tie_length_mm: None,
+            second_tie_length_mm: None,
             second_length_mm: None,
             reference_length_mm: 69.0,
             resistance_ohm: 3.8,

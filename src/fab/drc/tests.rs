@@ -197,15 +197,15 @@ fn the_sheet_must_fit_the_stock_either_way_round() {
 
 #[test]
 fn the_gate_passes_warnings_and_stops_errors() {
-    let ok = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 10.0))]);
-    let (plan, findings) = gate(&ok, &Profile::default(), None).unwrap();
-    assert!(findings.is_empty());
+    let b = crate::build::build(&crate::input::Design::reference()).unwrap();
+    let (plan, findings) = gate(&b, &Profile::default(), None).unwrap();
+    assert!(findings.iter().all(|f| f.severity != Severity::Error));
     assert!(!plan.items.is_empty());
-    let e = gate(&ok, &Profile::default(), Some((5.0, 5.0))).unwrap_err();
+    let e = gate(&b, &Profile::default(), Some((5.0, 5.0))).unwrap_err();
     assert_eq!(e.errors.len(), 1);
     assert!(
         e.to_string()
-            .starts_with("t: the design-rule check found 1 error(s) for the plain profile"),
+            .starts_with("oscillator: the design-rule check found 1 error(s) for the plain profile"),
         "{e}"
     );
 }
