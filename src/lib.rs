@@ -9,7 +9,8 @@
 //! [`compose`] (the net, a [`sheet::Sheet`]) -> [`folded`] state ->
 //! [`model`] (the period) -> [`build`](mod@build) -> [`fab`] (kerf, folds, cut order,
 //! design-rule check) -> [`export`] (SVG, DXF, FOLD, PNG, OBJ, JSON, build
-//! sheet) -> [`panel`], [`study`] (sweep, solve) and [`plot`]. The library
+//! sheet) -> [`panel`], [`study`] (sweep, solve), [`plot`] and [`serve`] (the editor in the
+//! browser). The library
 //! never prints; the `cutfold` command line does.
 //!
 //! ```
@@ -37,6 +38,7 @@ pub mod input;
 pub mod model;
 pub mod panel;
 pub mod plot;
+pub mod serve;
 pub mod sheet;
 pub mod study;
 

@@ -31,6 +31,7 @@ const LAYERS: &[&str] = &[
     "panel",
     "study",
     "plot",
+    "serve",
     "cli",
 ];
 

@@ -72,6 +72,28 @@ pub enum Command {
     ///
     /// Example: cutfold panel templates/oscillator.toml --copies 20 --stock 300x300 -o out/
     Panel(PanelArgs),
+    /// A live editor in the browser: pick a template, change values, see
+    /// the sheet, the period and the folded device, download the files.
+    ///
+    /// Example: cutfold serve --port 8080 --open
+    Serve(ServeArgs),
+}
+
+/// `cutfold serve`.
+#[derive(Args)]
+pub struct ServeArgs {
+    /// A template file to start with (read once; the built-in templates
+    /// are always offered too).
+    pub template: Option<String>,
+    /// Port to listen on (0: any free port).
+    #[arg(long, default_value_t = cutfold::serve::DEFAULT_PORT)]
+    pub port: u16,
+    /// Address to listen on; the default serves this machine only.
+    #[arg(long, default_value = "127.0.0.1")]
+    pub host: std::net::IpAddr,
+    /// Open the page in the default browser.
+    #[arg(long)]
+    pub open: bool,
 }
 
 /// Where the design comes from.

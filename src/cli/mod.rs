@@ -8,6 +8,7 @@ mod check;
 mod fit;
 mod panel;
 mod period;
+mod serve;
 mod simulate;
 mod solve;
 mod sweep;
@@ -70,13 +71,10 @@ impl Fail {
     /// A build error: parameters are input errors at their origin, an
     /// overlap is a design failure.
     pub fn from_build(origins: &Origins<'_>, e: BuildError) -> Fail {
+        let message = origins.build_message(&e);
         match &e {
-            BuildError::Parameter { key, message } => {
-                let at = origins.locate(key);
-                Fail::input(format!("{at}: key `{key}`: {message}"))
-            }
-            BuildError::Overlap(_) => Fail::design(format!("{}: {e}", origins.name())),
-            _ => Fail::input(format!("{}: {e}", origins.name())),
+            BuildError::Overlap(_) => Fail::design(message),
+            _ => Fail::input(message),
         }
     }
 }
@@ -189,6 +187,7 @@ pub fn run(command: Option<Command>) -> ExitCode {
         Some(Command::Simulate(a)) => simulate::run(&a),
         Some(Command::Check(a)) => check::run(&a),
         Some(Command::Panel(a)) => panel::run(&a),
+        Some(Command::Serve(a)) => serve::run(&a),
     };
     match result {
         Ok(code) => ExitCode::from(code),

@@ -146,6 +146,20 @@ impl<'a> Origins<'a> {
         &self.source.name
     }
 
+    /// A build error as the command line reports it: a parameter error
+    /// located where its value came from, any other error after the
+    /// template's name.
+    #[must_use]
+    pub fn build_message(&self, e: &crate::error::BuildError) -> String {
+        match e {
+            crate::error::BuildError::Parameter { key, message } => {
+                let at = self.locate(key);
+                format!("{at}: key `{key}`: {message}")
+            }
+            _ => format!("{}: {e}", self.name()),
+        }
+    }
+
     /// Where the value of `key` (a dotted path such as
     /// `parts.frame.span_mm` or `joins[1].fold_deg`) came from: the last
     /// `--set` that touches it, else the last fragment that holds it, else
