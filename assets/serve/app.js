@@ -261,7 +261,7 @@ function downloads() {
 }
 
 function drawPlot(s) {
-  const W = 440, H = 260, L = 48, R = 12, T = 12, B = 36;
+  const W = 440, H = 260, L = 48, R = 26, T = 12, B = 36;
   const rows = s.rows;
   const xs = rows.map((r) => r.current_a);
   const x0 = xs[0], x1 = xs[xs.length - 1];
