@@ -177,3 +177,41 @@ pub fn of(source: &Source) -> Result<Value, InputError> {
         .collect();
     Ok(json!({ "template": source.name, "keys": keys }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_are_read_back_from_the_range_message() {
+        let m = crate::input::range_message(99.0, 0.0, 20.0, "A");
+        assert_eq!(parse_range(&m), Some((0.0, 20.0)));
+        let m = crate::input::range_message(-3.0, 0.01, 2.0, "mm");
+        assert_eq!(parse_range(&m), Some((0.01, 2.0)));
+        let m = crate::input::range_message(1e12, -100.0, 0.0, "N/mm");
+        assert_eq!(parse_range(&m), Some((-100.0, 0.0)));
+        assert_eq!(parse_range("expected a file-name-safe name"), None);
+    }
+
+    #[test]
+    fn choices_are_read_from_serde_messages() {
+        assert_eq!(
+            parse_choices("unknown variant `?`, expected one of `forced-air`, `water`, `custom`"),
+            ["forced-air", "water", "custom"]
+        );
+        assert_eq!(
+            parse_choices("unknown variant `?`, expected `eq2` or `leftover`"),
+            ["eq2", "leftover"]
+        );
+        assert!(parse_choices("expected a number from 0 to 20 A, found 99").is_empty());
+    }
+
+    #[test]
+    fn units_follow_the_key_suffix() {
+        assert_eq!(unit_of("supply.current_a"), "A");
+        assert_eq!(unit_of("actuator.stiffness_n_per_mm"), "N/mm");
+        assert_eq!(unit_of("environment.c_th_ws_per_c"), "W·s/°C");
+        assert_eq!(unit_of("parts.frame.wall_fold_deg"), "degrees");
+        assert_eq!(unit_of("model.cooling_fraction"), "");
+    }
+}
