@@ -369,3 +369,73 @@ fn the_rate_limit_answers_429_and_the_page_still_loads() {
     assert_eq!(codes, [200, 200, 200, 429, 429]);
     assert_eq!(get(&url, "").0, 200);
 }
+
+#[test]
+fn design_rule_findings_are_placed_on_the_sheet_and_block_downloads() {
+    let url = start(Options::default());
+    let sets = r#"["parts.frame.slot_length_mm=8","parts.frame.slot_width_mm=0.5"]"#;
+    let (status, text) = post(
+        &url,
+        "api/build",
+        &format!(r#"{{"profile":"blade","set":{sets}}}"#),
+    );
+    assert_eq!(status, 200, "{text}");
+    let v = json(&text);
+    assert_eq!(v["cuttable"], false);
+    let f = v["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|f| f["finding"]["rule"] == "narrow-feature")
+        .expect("the narrow slot is listed")
+        .clone();
+    assert_eq!(f["finding"]["severity"], "error");
+    // Its mark lies on the SVG page.
+    let svg = v["svg"].as_str().expect("the sheet is still shown");
+    let vb: Vec<f64> = svg
+        .split("viewBox=\"")
+        .nth(1)
+        .unwrap()
+        .split('"')
+        .next()
+        .unwrap()
+        .split(' ')
+        .map(|x| x.parse().unwrap())
+        .collect();
+    let (x, y) = (
+        f["svg_xy_mm"][0].as_f64().unwrap(),
+        f["svg_xy_mm"][1].as_f64().unwrap(),
+    );
+    assert!(
+        x > 0.0 && x < vb[2] && y > 0.0 && y < vb[3],
+        "({x}, {y}) off {vb:?}"
+    );
+    // Downloads refuse as `cutfold build` does, with its message.
+    let (code, message) = cli_error(&[
+        "build",
+        "templates/oscillator.toml",
+        "--profile",
+        "blade",
+        "--set",
+        "parts.frame.slot_length_mm=8",
+        "--set",
+        "parts.frame.slot_width_mm=0.5",
+        "-o",
+        tempfile::tempdir().unwrap().path().to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert_eq!(
+        v["gate"].as_str().unwrap().lines().next(),
+        Some(message.as_str())
+    );
+    let (status, body) = get(
+        &url,
+        "api/files/oscillator.svg?profile=blade&set=parts.frame.slot_length_mm%3D8&set=parts.frame.slot_width_mm%3D0.5",
+    );
+    assert_eq!(status, 422);
+    let e = json(&String::from_utf8(body).unwrap());
+    assert_eq!(
+        e["error"].as_str().unwrap().lines().next(),
+        Some(message.as_str())
+    );
+}

@@ -24,7 +24,10 @@ fn the_page_in_headless_chromium() {
         None
     };
     if let Some(what) = missing {
-        assert!(!require, "CUTFOLD_REQUIRE_BROWSER=1 but {what} is not installed");
+        assert!(
+            !require,
+            "CUTFOLD_REQUIRE_BROWSER=1 but {what} is not installed"
+        );
         println!("skipped: {what} not installed");
         return;
     }
@@ -47,6 +50,9 @@ fn the_page_in_headless_chromium() {
     let stdout = String::from_utf8_lossy(&out.stdout);
     let stderr = String::from_utf8_lossy(&out.stderr);
     println!("{stdout}");
-    assert!(out.status.success(), "browser test failed:\n{stdout}\n{stderr}");
+    assert!(
+        out.status.success(),
+        "browser test failed:\n{stdout}\n{stderr}"
+    );
     assert!(stdout.contains("all checks passed"), "{stdout}");
 }

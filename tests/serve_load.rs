@@ -37,7 +37,11 @@ fn fifty_clients_for_ten_seconds_without_an_error() {
                 let (mut ok, mut errors, mut latencies) = (0usize, Vec::new(), Vec::new());
                 let mut n = 0usize;
                 while start.elapsed() < DURATION {
-                    let path = if n % 5 == 4 { "api/build" } else { "api/predict" };
+                    let path = if n % 5 == 4 {
+                        "api/build"
+                    } else {
+                        "api/predict"
+                    };
                     n += 1;
                     let t = Instant::now();
                     let r = agent
@@ -91,6 +95,11 @@ fn fifty_clients_for_ten_seconds_without_an_error() {
         pct(0.99),
         pct(1.0)
     );
-    assert!(errors.is_empty(), "{} errors, first: {:?}", errors.len(), errors.first());
+    assert!(
+        errors.is_empty(),
+        "{} errors, first: {:?}",
+        errors.len(),
+        errors.first()
+    );
     assert!(ok >= CLIENTS, "only {ok} requests in {secs:.1} s");
 }

@@ -48,13 +48,9 @@ pub fn parse_range(message: &str) -> Option<(f64, f64)> {
         .chars()
         .take_while(|c| c.is_ascii_digit() || *c == '.' || *c == '-' || *c == 'e')
         .collect();
-    // A bound below 0.001 prints as an empty string: it is 0 to three
-    // decimals.
-    let lo = if lo.trim().is_empty() {
-        0.0
-    } else {
-        lo.trim().parse().ok()?
-    };
+    // The message rounds bounds to three decimals (1e-6 reads as 0): the
+    // range shown is the one the message states.
+    let lo = lo.trim().parse().ok()?;
     Some((lo, hi.parse().ok()?))
 }
 
