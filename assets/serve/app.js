@@ -202,7 +202,9 @@ async function update() {
 function showBuild(v) {
   const p = v.prediction;
   $("prediction").classList.toggle("no", !p.oscillates);
-  $("period").textContent = p.t_osc_s === null ? "will not oscillate" : `T = ${p.t_osc_s.toFixed(3)} s`;
+  const delay = v.headline.startsWith("predicted delay");
+  $("period").textContent = p.t_osc_s === null ? "will not oscillate"
+    : `${delay ? "delay" : "T"} = ${p.t_osc_s.toFixed(3)} s`;
   $("headline").textContent = v.headline;
   $("reasons").replaceChildren(...p.reasons.concat(p.warnings.map((w) => "note: " + w)).map((r) => el("li", {}, r)));
   const dl = $("numbers");
