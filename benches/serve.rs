@@ -22,6 +22,15 @@ fn bench(c: &mut Criterion) {
             serde_json::to_vec(&api::build_answer(&l)).unwrap()
         })
     });
+    c.bench_function("of which: load and build the design", |b| {
+        b.iter(|| api::load(black_box(&state), black_box(&settings)).unwrap())
+    });
+    let l = api::load(&state, &settings).unwrap();
+    c.bench_function("of which: design-rule check and plan", |b| {
+        b.iter(|| {
+            cutfold::fab::drc::check_all(black_box(&l.built.sheet), black_box(&l.profile), None)
+        })
+    });
     c.bench_function("POST /api/predict (reference, server-side)", |b| {
         b.iter(|| {
             let l = api::load(black_box(&state), black_box(&settings)).unwrap();

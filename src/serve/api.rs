@@ -325,9 +325,21 @@ pub fn build_answer(l: &Loaded) -> Value {
             })
         })
         .collect();
-    let gate = crate::fab::drc::gate(&b.sheet, &l.profile, None)
-        .err()
-        .map(|e| e.to_string());
+    // What `drc::gate` would refuse, from the check already made (the same
+    // rule as the gate: any error, or no plan).
+    let errors: Vec<_> = findings
+        .iter()
+        .filter(|f| f.severity == crate::fab::drc::Severity::Error)
+        .cloned()
+        .collect();
+    let gate = (plan.is_none() || !errors.is_empty()).then(|| {
+        crate::fab::drc::Failed {
+            design: b.sheet.design.clone(),
+            profile: l.profile.name.clone(),
+            errors,
+        }
+        .to_string()
+    });
     let mut v = prediction(b);
     v["svg"] = json!(svg);
     v["findings"] = json!(placed);
