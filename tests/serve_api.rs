@@ -439,3 +439,36 @@ fn design_rule_findings_are_placed_on_the_sheet_and_block_downloads() {
         Some(message.as_str())
     );
 }
+
+#[test]
+fn the_template_given_to_serve_comes_first_and_keeps_its_path_in_messages() {
+    let text = std::fs::read_to_string("templates/swimmer.toml")
+        .unwrap()
+        .replace("name = \"swimmer\"", "name = \"my-swimmer\"");
+    let src = cutfold::input::Source {
+        name: "designs/my-swimmer.toml".into(),
+        text,
+    };
+    let url = start(Options {
+        extra: Some(src),
+        ..Default::default()
+    });
+    let (_, body) = get(&url, "api/templates");
+    let v = json(&String::from_utf8(body).unwrap());
+    assert_eq!(v["templates"][0], "my-swimmer");
+    // The default design is the given one.
+    let (status, text) = post(&url, "api/predict", "{}");
+    assert_eq!(status, 200);
+    assert_eq!(json(&text)["design"], "my-swimmer");
+    let (status, text) = post(&url, "api/predict", r#"{"set":["parts.frame.span_mm=-3"]}"#);
+    assert_eq!(status, 400);
+    assert!(
+        json(&text)["error"]
+            .as_str()
+            .unwrap()
+            .starts_with("--set parts.frame.span_mm=-3: key `parts.frame.span_mm`"),
+        "{text}"
+    );
+    let (status, _) = get(&url, "api/files/my-swimmer.fold");
+    assert_eq!(status, 200);
+}
