@@ -38,6 +38,7 @@ const LAYERS: &[&str] = &[
     "panel",
     "study",
     "plot",
+    "serve",
     "cli",
 ];
 
