@@ -40,7 +40,6 @@ pub struct BeamPose {
     pub rise_mm: f64,
 }
 
-
 /// Flattening tolerance of arcs in the 3-D faces, mm.
 pub const TOLERANCE_MM: f64 = 0.05;
 

@@ -12,7 +12,6 @@
 mod clamp;
 
 use crate::components::{self, ActuatorTie, AnyComponent, BeamRole, Context, Structure};
-pub use crate::states::BeamPose;
 use crate::compose::{Assembly, Part};
 use crate::error::BuildError;
 use crate::folded::Folded;
@@ -20,6 +19,7 @@ use crate::geom::Contour;
 use crate::input::Design;
 use crate::model::{self, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
 use crate::sheet::{Label, Layer, Sheet};
+pub use crate::states::BeamPose;
 use clamp::clamp_geometry;
 use glam::DVec3;
 use kurbo::Point;

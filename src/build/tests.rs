@@ -80,7 +80,10 @@ fn an_actuator_too_short_to_tie_is_refused() {
     let d = design(&["parts.anchors.spans=[[\"frame.centre\", \"frame.centre\"]]"]);
     let (key, message) = key_of(build(&d).unwrap_err());
     assert_eq!(key, "parts.anchors.spans");
-    assert!(message.contains("mm long once folded") && message.contains("at least 10 mm"), "{message}");
+    assert!(
+        message.contains("mm long once folded") && message.contains("at least 10 mm"),
+        "{message}"
+    );
 }
 
 #[test]

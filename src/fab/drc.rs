@@ -2,8 +2,8 @@
 //! hand. Each finding names the component and a location in mm; errors
 //! stop a build, warnings go in the report.
 
-pub use crate::finding::{Finding, Rule, Severity};
 use super::{Profile, What};
+pub use crate::finding::{Finding, Rule, Severity};
 use crate::geom::{point_segment_distance, Contour};
 use crate::sheet::{EdgeKind, Sheet};
 use kurbo::Point;
@@ -48,7 +48,6 @@ pub fn gate(
         }),
     }
 }
-
 
 fn seg_intersect(a: Point, b: Point, c: Point, d: Point) -> Option<Point> {
     let r = b - a;

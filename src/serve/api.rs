@@ -270,6 +270,7 @@ fn options(l: &Loaded, formats: Vec<Format>) -> export::Options {
         profile: l.profile.clone(),
         preview: false,
         dxf_version: l.dxf_version,
+        dxf_curves: None,
         formats,
     }
 }
@@ -282,7 +283,7 @@ pub fn files(l: &Loaded) -> Result<Vec<(String, Vec<u8>)>, ApiError> {
         message: m,
         key: None,
     };
-    let (plan, findings) = crate::fab::drc::gate(&l.built.sheet, &l.profile, None)
+    let (plan, findings) = crate::fab::drc::gate(&l.built, &l.profile, None)
         .map_err(|e| unprocessable(e.to_string()))?;
     export::render(&l.built, &plan, &findings, &options(l, Vec::new()))
         .map_err(|e| unprocessable(e.to_string()))

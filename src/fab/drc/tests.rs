@@ -204,8 +204,9 @@ fn the_gate_passes_warnings_and_stops_errors() {
     let e = gate(&b, &Profile::default(), Some((5.0, 5.0))).unwrap_err();
     assert_eq!(e.errors.len(), 1);
     assert!(
-        e.to_string()
-            .starts_with("oscillator: the design-rule check found 1 error(s) for the plain profile"),
+        e.to_string().starts_with(
+            "oscillator: the design-rule check found 1 error(s) for the plain profile"
+        ),
         "{e}"
     );
 }
