@@ -130,18 +130,26 @@ pub fn place(
             rotation_deg: 0,
         });
     }
-    let film: f64 = stocks
-        .iter()
-        .flat_map(|s| s.sheets.iter())
-        .map(Sheet::area_mm2)
-        .sum();
-    let utilisation = film / (stocks.len().max(1) as f64 * stock_mm.0 * stock_mm.1);
-    Ok(Panel {
-        stock_mm,
-        stocks,
-        placements,
-        utilisation,
-    })
+    Ok(Panel::new(stock_mm, stocks, placements))
+}
+
+impl Panel {
+    /// A panel of these stock sheets, its utilisation the film area of all
+    /// copies over the area of the stock sheets used.
+    fn new(stock_mm: (f64, f64), stocks: Vec<Stock>, placements: Vec<Placement>) -> Panel {
+        let film: f64 = stocks
+            .iter()
+            .flat_map(|s| s.sheets.iter())
+            .map(Sheet::area_mm2)
+            .sum();
+        let utilisation = film / (stocks.len().max(1) as f64 * stock_mm.0 * stock_mm.1);
+        Panel {
+            stock_mm,
+            stocks,
+            placements,
+            utilisation,
+        }
+    }
 }
 
 /// How copies are placed on the stock.
@@ -682,16 +690,5 @@ pub fn place_shapes(
             rotation_deg: 90 * q as u32,
         });
     }
-    let film: f64 = stocks
-        .iter()
-        .flat_map(|s| s.sheets.iter())
-        .map(Sheet::area_mm2)
-        .sum();
-    let utilisation = film / (stocks.len().max(1) as f64 * stock_mm.0 * stock_mm.1);
-    Ok(Panel {
-        stock_mm,
-        stocks,
-        placements,
-        utilisation,
-    })
+    Ok(Panel::new(stock_mm, stocks, placements))
 }

@@ -270,26 +270,18 @@ fn holds(source: &Source, key: &str) -> bool {
     true
 }
 
-/// Builds a value error for `key` in `source`, located at its line and
-/// column (or in `--set` when one of `set_keys` set it).
+/// A value error for `key` of a file read on its own (a profile), at the
+/// key's line and column. Designs, with their overrides, locate through
+/// [`Origins`].
 #[must_use]
 pub fn value_error(
     source: &Source,
     spans: &toml::Spanned<toml::de::DeTable<'_>>,
-    set_keys: &[String],
     key: &str,
     message: String,
 ) -> InputError {
-    let from_set = set_keys.iter().any(|s| {
-        s == key || key.starts_with(&format!("{s}.")) || s.starts_with(&format!("{key}."))
-    });
-    let at = if from_set {
-        set_location(key)
-    } else {
-        locate(source, find_span(spans, key))
-    };
     InputError::Value {
-        at,
+        at: locate(source, find_span(spans, key)),
         key: key.to_string(),
         message,
     }

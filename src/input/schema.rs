@@ -68,21 +68,21 @@ impl Design {
     /// include whose prefix it carries, else the design's own.
     #[must_use]
     pub fn sections_for(&self, part: &str) -> &Design {
-        self.units
-            .iter()
-            .filter(|u| part.starts_with(&format!("{}.", u.prefix)))
-            .max_by_key(|u| u.prefix.len())
-            .map_or(self, |u| &u.design)
+        self.unit_of(part).map_or(self, |u| &u.design)
     }
 
     /// The include prefix of part `part` (`""` outside any include).
     #[must_use]
     pub fn prefix_of(&self, part: &str) -> &str {
+        self.unit_of(part).map_or("", |u| u.prefix.as_str())
+    }
+
+    /// The innermost include whose prefix part `part` carries.
+    fn unit_of(&self, part: &str) -> Option<&Unit> {
         self.units
             .iter()
             .filter(|u| part.starts_with(&format!("{}.", u.prefix)))
             .max_by_key(|u| u.prefix.len())
-            .map_or("", |u| u.prefix.as_str())
     }
 }
 

@@ -125,15 +125,9 @@ pub fn read<T: serde::de::DeserializeOwned>(
     let (spans, table) = parse(source)?;
     let v: T = serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let key = e.path().to_string();
-        super::value_error(
-            source,
-            &spans,
-            &[],
-            &key,
-            e.inner().message().trim().to_string(),
-        )
+        super::value_error(source, &spans, &key, e.inner().message().trim().to_string())
     })?;
-    check(&v).map_err(|e| super::value_error(source, &spans, &[], &e.key, e.message))?;
+    check(&v).map_err(|e| super::value_error(source, &spans, &e.key, e.message))?;
     Ok(v)
 }
 
