@@ -26,17 +26,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     d.include("osc1", &osc);
     d.include("osc2", &slower);
 
-    // A bridge long enough to clear both frames' walls.
+    // A bridge long enough to clear both frames' walls and posts, left
+    // of wall 2's box.
     let wall_height_mm = 14.0;
     d.set_part(
         "bridge",
         &Bridge {
-            length_mm: 2.0 * wall_height_mm + 12.0,
+            length_mm: 2.0 * wall_height_mm + 20.0,
             ..Bridge::default()
         },
     );
-    d.join("osc1.bottom", "bridge.hinge", 0.0, 40.0);
-    d.join("bridge.end", "osc2.frame.bottom", 0.0, 40.0);
+    d.join("osc1.bottom", "bridge.hinge", 0.0, -30.0);
+    d.join("bridge.end", "osc2.frame.bottom", 0.0, -30.0);
     cutfold::input::check(&d).map_err(|e| e.to_string())?;
 
     let built = cutfold::build(&d)?;

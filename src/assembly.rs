@@ -154,16 +154,21 @@ pub fn symmetry(
     parts: &BTreeMap<String, serde_json::Value>,
 ) -> Vec<Finding> {
     let mut out = Vec::new();
-    let Some(base) = (0..sheet.faces.len()).find(|&i| sheet.faces[i].name == "base") else {
-        return out;
+    // Each pair mirrors about the base of its own device: in a design of
+    // several devices (included templates), the base nearest the pair in
+    // the include tree (its own include's, else the one it hangs on).
+    let mid_of = |name: &str| -> Option<f64> {
+        let prefix = name.rfind('.').map_or("", |i| &name[..=i]);
+        let base = (0..sheet.faces.len())
+            .filter(|&i| sheet.faces[i].name == "base" && sheet.faces[i].part.starts_with(prefix))
+            .min_by_key(|&i| sheet.faces[i].part.matches('.').count())?;
+        let (bx0, bx1) = face_points(sheet, folded, base)
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.x), b.max(p.x))
+            });
+        Some((bx0 + bx1) / 2.0)
     };
-    let bp = face_points(sheet, folded, base);
-    let (bx0, bx1) = bp
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
-            (a.min(p.x), b.max(p.x))
-        });
-    let mid = (bx0 + bx1) / 2.0;
     let strip = |v: &serde_json::Value| {
         let mut v = v.clone();
         if let serde_json::Value::Object(m) = &mut v {
@@ -183,6 +188,9 @@ pub fn symmetry(
         if strip(params) != strip(op) {
             continue;
         }
+        let Some(mid) = mid_of(name) else {
+            continue;
+        };
         let (Some((l0, l1)), Some((r0, r1))) = (
             part_box(sheet, folded, name),
             part_box(sheet, folded, &other),

@@ -76,9 +76,21 @@ pub struct Part {
 impl Part {
     /// Adds a face and returns its index.
     pub fn face(&mut self, name: &str, outline: Contour) -> usize {
-        debug_assert!(outline.is_ccw(), "face {name} must be counter-clockwise");
+        // Not asserted: parameter values a component's checks let through
+        // can still turn a face inside out, and the build reports that as
+        // a parameter error (see `Part::inside_out_face`).
         self.faces.push((name.to_string(), outline));
         self.faces.len() - 1
+    }
+
+    /// The first face that is not counter-clockwise with a positive area
+    /// (turned inside out or collapsed by its parameters), if any.
+    #[must_use]
+    pub fn inside_out_face(&self) -> Option<&str> {
+        self.faces
+            .iter()
+            .find(|(_, c)| !c.is_ccw())
+            .map(|(n, _)| n.as_str())
     }
 
     /// Marks face `face` with a role the build looks for.

@@ -324,7 +324,7 @@ fn runaway_runs_and_degenerate_parts_are_refused() {
         ],
         &[
             "parts.anchors.spans",
-            "0.000 mm long once folded",
+            "2.125 mm long once folded",
             "at least 10 mm",
         ],
     );

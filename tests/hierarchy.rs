@@ -179,7 +179,7 @@ fn expression_errors_give_the_place_and_the_chain() {
     let line = |text: &str, key: &str| text.lines().position(|l| l.starts_with(key)).unwrap() + 1;
     // A cycle.
     let t = base.replace(
-        "gap_mm = 12.0",
+        "gap_mm = 20.0",
         "gap_mm = \"= bridge_mm - 1\"\nbridge_mm = \"= gap_mm * 2\"",
     );
     refused(
@@ -190,7 +190,7 @@ fn expression_errors_give_the_place_and_the_chain() {
         ],
     );
     // An unknown name.
-    let t = base.replace("gap_mm = 12.0", "gap_mm = \"= clearence_mm * 2\"");
+    let t = base.replace("gap_mm = 20.0", "gap_mm = \"= clearence_mm * 2\"");
     refused(
         &t,
         &[
@@ -200,7 +200,7 @@ fn expression_errors_give_the_place_and_the_chain() {
         ],
     );
     // A division by zero.
-    let t = base.replace("gap_mm = 12.0", "gap_mm = \"= 12 / (wall_height_mm - 14)\"");
+    let t = base.replace("gap_mm = 20.0", "gap_mm = \"= 12 / (wall_height_mm - 14)\"");
     refused(
         &t,
         &[
@@ -211,7 +211,7 @@ fn expression_errors_give_the_place_and_the_chain() {
     );
     // Reached through another expression, the chain is named.
     let t = base
-        .replace("gap_mm = 12.0", "gap_mm = \"= late * 2\"\nzz = 0.0")
+        .replace("gap_mm = 20.0", "gap_mm = \"= late * 2\"\nzz = 0.0")
         .replace("[params]", "[params]\nlate = \"= nowhere + 1\"");
     refused(&t, &["`nowhere`", "via params.gap_mm -> params.late"]);
 }
@@ -224,7 +224,7 @@ fn exposed_ports_and_overrides_name_what_exists() {
         &[
             "joins[0].parent",
             "exposes no port `beam_top`",
-            "beam_bottom, bottom, top",
+            "beam_bottom, bottom, left_upper, right_upper, top",
         ],
     );
     refused(
@@ -253,12 +253,12 @@ fn a_design_script_composes_the_same_sheet_as_the_template() {
     d.set_part(
         "bridge",
         &cutfold::components::bridge::Bridge {
-            length_mm: 40.0,
+            length_mm: 48.0,
             ..Default::default()
         },
     );
-    d.join("osc1.bottom", "bridge.hinge", 0.0, 40.0);
-    d.join("bridge.end", "osc2.frame.bottom", 0.0, 40.0);
+    d.join("osc1.bottom", "bridge.hinge", 0.0, -30.0);
+    d.join("bridge.end", "osc2.frame.bottom", 0.0, -30.0);
     let script = cutfold::build(&d).unwrap();
     let file = common::template(&tpl("twin-oscillator"), &[]);
     assert_eq!(script.sheet.faces.len(), file.sheet.faces.len());
@@ -270,4 +270,23 @@ fn a_design_script_composes_the_same_sheet_as_the_template() {
         b.oscillators.iter().map(|o| o.prediction.t_osc_s).collect()
     };
     assert_eq!(t(&script), t(&file));
+}
+
+#[test]
+fn period_reports_each_oscillator_of_a_design_of_several() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = cutfold(&["period", &tpl("twin-oscillator")], dir.path());
+    let text = String::from_utf8_lossy(&o.stdout).to_string();
+    assert!(o.status.success(), "{text}");
+    assert!(
+        text.contains("twin-oscillator osc1: predicted period 4.240 s at 0.600 A"),
+        "{text}"
+    );
+    assert!(
+        text.contains("twin-oscillator osc2: predicted period 5.146 s at 0.580 A"),
+        "{text}"
+    );
+    let o = cutfold(&["period", &tpl("twin-oscillator"), "--json"], dir.path());
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["oscillators"].as_array().map(Vec::len), Some(2));
 }

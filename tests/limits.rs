@@ -265,3 +265,47 @@ fn sweep_and_solve_use_the_same_limits() {
         sol.values
     );
 }
+
+/// Every number of every part of the templates, pushed to an extreme, is
+/// either built and checked or refused with a message: never a panic in
+/// the build, the design-rule check, the mechanics or the collision check.
+/// (Found the base outline a long tongue turned inside out.)
+#[test]
+fn every_part_number_at_an_extreme_is_built_or_refused_never_a_panic() {
+    let profile = cutfold::fab::Profile::built_in("laser").unwrap();
+    let mut panics = Vec::new();
+    for (t, _) in cutfold::input::include::BUILT_IN {
+        let src = cutfold::input::Source::built_in(t).unwrap();
+        let design = cutfold::input::load(&src, &[]).unwrap();
+        let built = cutfold::build::build(&design).unwrap();
+        for (part, params) in &built.parts {
+            // Included parts are the oscillator's: covered by it.
+            if part.contains('.') {
+                continue;
+            }
+            let Some(fields) = params.as_object() else {
+                continue;
+            };
+            for (field, value) in fields {
+                if !value.is_number() {
+                    continue;
+                }
+                for v in ["1e12", "-1e12", "0", "1e-9"] {
+                    let set = vec![format!("parts.{part}.{field}={v}")];
+                    let run = std::panic::catch_unwind(|| {
+                        let Ok(d) = cutfold::input::load(&src, &set) else {
+                            return;
+                        };
+                        if let Ok(b) = cutfold::build::build(&d) {
+                            let _ = cutfold::fab::drc::check_all(&b.sheet, &profile, None);
+                        }
+                    });
+                    if run.is_err() {
+                        panics.push(format!("{t}: {}", set[0]));
+                    }
+                }
+            }
+        }
+    }
+    assert!(panics.is_empty(), "panicked on: {panics:#?}");
+}

@@ -112,8 +112,9 @@ fn reference_report_meets_the_stiffness_and_preload_figures() {
         "{:?}",
         b.mechanics.findings
     );
-    // Zero preload keeps the paper's numbers.
-    assert!((b.prediction.t_osc_s.unwrap() - 4.255).abs() < 1e-3);
+    // Zero preload keeps the paper's numbers: Eq. 2's 4.255 s.
+    let eq2 = template_with("oscillator", &["model.heat=eq2"]);
+    assert!((eq2.prediction.t_osc_s.unwrap() - 4.255).abs() < 1e-3);
 }
 
 #[test]
@@ -177,7 +178,7 @@ fn template_with(name: &str, sets: &[&str]) -> build::Built {
 #[test]
 fn a_blade_wider_than_its_slot_is_named_with_its_figures() {
     // The swimmer as it was: a 12 mm blade and a 9 mm guide slot.
-    let b = template_with("swimmer", &["parts.frame.slot_length_mm=9"]);
+    let b = template_with("swimmer", &["parts.osc.frame.slot_length_mm=9"]);
     let f = b
         .assembly
         .iter()
@@ -186,7 +187,7 @@ fn a_blade_wider_than_its_slot_is_named_with_its_figures() {
     assert_eq!(f.part, "paddle");
     assert!(
         f.message.contains(
-            "widest section (12.00 mm, face blade) does not pass frame's 9.00 mm guide_slot"
+            "widest section (12.00 mm, face blade) does not pass osc.frame's 9.00 mm guide_slot"
         ),
         "{}",
         f.message
@@ -250,7 +251,7 @@ fn check_fails_seeded_faults_with_exit_1_naming_the_part() {
     for (name, set, want) in [
         (
             "swimmer",
-            "parts.frame.slot_length_mm=9",
+            "parts.osc.frame.slot_length_mm=9",
             "[slot-fit] paddle",
         ),
         (
@@ -273,12 +274,21 @@ fn check_fails_seeded_faults_with_exit_1_naming_the_part() {
         assert_eq!(o.status.code(), Some(1), "{name} {set}: {text}");
         assert!(text.contains(want), "{name} {set}: {text}");
     }
-    for name in ["oscillator", "swimmer", "stirrer"] {
+    // Every template in the repository passes as it stands.
+    for entry in std::fs::read_dir(format!("{}/templates", env!("CARGO_MANIFEST_DIR"))).unwrap() {
+        let path = entry.unwrap().path();
         let o = std::process::Command::new(env!("CARGO_BIN_EXE_cutfold"))
-            .args(["check", &tpl(name)])
+            .arg("check")
+            .arg(&path)
             .output()
             .unwrap();
-        assert_eq!(o.status.code(), Some(0), "{name}");
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{}: {}",
+            path.display(),
+            String::from_utf8_lossy(&o.stdout)
+        );
     }
 }
 

@@ -87,7 +87,7 @@ fn concurrent_builds_into_one_folder_never_mix_their_files() {
         let (mut a, mut b) = (build(&dir, "0.58"), build(&dir, "0.62"));
         assert!(a.wait().unwrap().success() && b.wait().unwrap().success());
         let names = verify_set(&dir, "oscillator").unwrap_or_else(|e| panic!("pair {k}: {e}"));
-        assert_eq!(names.len(), 7, "{names:?}");
+        assert_eq!(names.len(), 8, "{names:?}");
         // The SVG's metadata is from the run that wrote the JSON.
         let json: serde_json::Value =
             serde_json::from_slice(&std::fs::read(dir.join("oscillator.json")).unwrap()).unwrap();

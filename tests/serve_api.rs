@@ -86,7 +86,7 @@ fn bad_requests_get_the_cli_message_and_the_server_keeps_serving() {
             &["period", "--set", "supply.bogus=1"],
         ),
         (
-            r#"{"set":["parts.frame.span_mm=-3"]}"#,
+            r#"{"set":["parts.osc.frame.span_mm=-3"]}"#,
             &["period", "--set", "parts.frame.span_mm=-3"],
         ),
         (r#"{"set":["noequals"]}"#, &["period", "--set", "noequals"]),
@@ -160,7 +160,7 @@ fn bad_requests_get_the_cli_message_and_the_server_keeps_serving() {
     assert!(json(&text)["headline"]
         .as_str()
         .unwrap()
-        .starts_with("predicted period 4.255 s at 0.600 A"));
+        .starts_with("predicted period 4.240 s at 0.600 A"));
 }
 
 #[test]
@@ -207,9 +207,11 @@ fn downloads_are_byte_identical_to_cutfold_build() {
         let mut names: Vec<String> = std::fs::read_dir(&out)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            // The manifest records a folder's writes; it is not a download.
+            .filter(|n| !n.ends_with(".manifest.json"))
             .collect();
         names.sort();
-        assert_eq!(names.len(), 7, "{names:?}");
+        assert_eq!(names.len(), 8, "{names:?}");
         for name in &names {
             let (status, bytes) = get(&url, &format!("api/files/{name}?{q}"));
             assert_eq!(status, 200, "{name}");
@@ -295,20 +297,14 @@ fn schema_carries_the_library_ranges_units_and_choices() {
 
 #[test]
 fn every_template_in_the_repository_is_built_in() {
-    let names: Vec<&str> = serve::assets::TEMPLATES.iter().map(|t| t.1).collect();
+    let names: Vec<&str> = serve::assets::names().collect();
     for path in std::fs::read_dir("templates").unwrap() {
         let p = path.unwrap().path();
-        let rel = format!("templates/{}", p.file_name().unwrap().to_string_lossy());
-        assert!(
-            names.contains(&rel.as_str()),
-            "{rel} is not in serve::assets::TEMPLATES"
-        );
-        let text = std::fs::read_to_string(&p).unwrap();
-        let t = serve::assets::TEMPLATES
-            .iter()
-            .find(|t| t.1 == rel)
-            .unwrap();
-        assert_eq!(t.2, text);
+        let stem = p.file_stem().unwrap().to_string_lossy().to_string();
+        assert!(names.contains(&stem.as_str()), "{stem} is not built in");
+        let t = serve::assets::template(&stem).unwrap();
+        assert_eq!(t.name, format!("templates/{stem}.toml"));
+        assert_eq!(t.text, std::fs::read_to_string(&p).unwrap());
     }
 }
 
@@ -460,13 +456,17 @@ fn the_template_given_to_serve_comes_first_and_keeps_its_path_in_messages() {
     let (status, text) = post(&url, "api/predict", "{}");
     assert_eq!(status, 200);
     assert_eq!(json(&text)["design"], "my-swimmer");
-    let (status, text) = post(&url, "api/predict", r#"{"set":["parts.frame.span_mm=-3"]}"#);
+    let (status, text) = post(
+        &url,
+        "api/predict",
+        r#"{"set":["parts.osc.frame.span_mm=-3"]}"#,
+    );
     assert_eq!(status, 400);
     assert!(
         json(&text)["error"]
             .as_str()
             .unwrap()
-            .starts_with("--set parts.frame.span_mm=-3: key `parts.frame.span_mm`"),
+            .starts_with("--set parts.osc.frame.span_mm=-3: key `parts.osc.frame.span_mm`"),
         "{text}"
     );
     let (status, _) = get(&url, "api/files/my-swimmer.fold");

@@ -34,7 +34,14 @@ fn obj_has_one_object_per_part_and_no_comments_on_records() {
                 other => panic!("{t}: unexpected record {other:?}"),
             }
         }
-        let mut parts: Vec<String> = b.sheet.faces.iter().map(|f| f.part.clone()).collect();
+        // Object names keep to letters, digits and `_`: an included part's
+        // `osc.frame` is `osc_frame`.
+        let mut parts: Vec<String> = b
+            .sheet
+            .faces
+            .iter()
+            .map(|f| f.part.replace('.', "_"))
+            .collect();
         parts.sort();
         parts.dedup();
         let mut want = parts.clone();

@@ -221,7 +221,16 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         led[0] += role.led_sites[0];
         led[1] += role.led_sites[1];
         structures.push((name.clone(), c.structure(&ctx)));
-        built_parts.insert(name.clone(), c.build(&ctx));
+        let part = c.build(&ctx);
+        if let Some(face) = part.inside_out_face() {
+            return Err(BuildError::Parameter {
+                key: format!("parts.{name}"),
+                message: format!(
+                    "with these values its face `{face}` comes out inside out or of zero area; bring the part's lengths back towards their defaults"
+                ),
+            });
+        }
+        built_parts.insert(name.clone(), part);
     }
 
     let root = built_parts

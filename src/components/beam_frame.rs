@@ -22,7 +22,8 @@
 //! ```
 
 use super::biased_contact::BoxSide;
-use super::{check, BeamRole, Component, Context, Role, Structure};
+use super::tube::{box_chain, LOCK_TAB_MM};
+use super::{check, check_or_zero, BeamRole, Component, Context, Role, Structure};
 use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
@@ -207,19 +208,13 @@ impl BeamFrame {
         (left, right)
     }
 
-    /// Where the beam is clamped, for the build's geometry queries: the
-    /// root clamp point and a second point along the beam axis, both on
-    /// the face named `beam` (flat, part frame), and the face whose plane
-    /// holds the far clamp (`wall_2`).
-    pub fn clamp_query(&self) -> ClampQuery {
+    /// The clamp line on the beam face (flat, part frame, mm): the root
+    /// clamp point at mid-width and a point one flat length along it. The
+    /// build reads them back as sites, wherever the part lies.
+    fn clamp_points(&self) -> (Point, Point) {
         let y = self.span_mm / 2.0 + self.beam_gap_mm + self.beam_width_mm / 2.0;
         let x = 2.0 * self.root_lap_mm();
-        ClampQuery {
-            beam_face: "beam",
-            root_at: Point::new(x, y),
-            along: Point::new(x + self.flat_length_mm, y),
-            far_face: "wall_2",
-        }
+        (Point::new(x, y), Point::new(x + self.flat_length_mm, y))
     }
 
     /// The frame as the mechanics check sees it. `base_width_mm` is the
@@ -245,20 +240,6 @@ impl BeamFrame {
             },
         }
     }
-}
-
-/// The beam's clamps, by face name and flat point (see
-/// [`BeamFrame::clamp_query`]).
-#[derive(Clone, Copy, Debug)]
-pub struct ClampQuery {
-    /// Face the beam is.
-    pub beam_face: &'static str,
-    /// Root clamp point on that face (mid-width), flat mm.
-    pub root_at: Point,
-    /// A point further along the beam axis, flat mm.
-    pub along: Point,
-    /// Face whose plane is the far clamp.
-    pub far_face: &'static str,
 }
 
 impl Component for BeamFrame {
@@ -320,6 +301,14 @@ impl Component for BeamFrame {
                 format!("expected 1 or 2, found {}", self.switches),
             ));
         }
+        check(
+            "tongue_width_mm",
+            self.tongue_width_mm,
+            2.0,
+            self.span_mm - 2.0,
+            "mm (at least 2, and 1 mm of base left beside it on each side)",
+        )?;
+        check_or_zero("tongue_length_mm", self.tongue_length_mm, 1.0, 50.0, "mm")?;
         check("slot_width_mm", self.slot_width_mm, 0.5, 10.0, "mm")?;
         check(
             "slot_length_mm",
@@ -530,9 +519,9 @@ impl Component for BeamFrame {
         p.role(beam, FaceRole::Beam);
         // The clamp line as sites on the beam, so the build finds it
         // wherever the part lies on the sheet.
-        let q = self.clamp_query();
-        p.sites.push((CLAMP_ROOT_SITE.into(), beam, q.root_at));
-        p.sites.push((CLAMP_ALONG_SITE.into(), beam, q.along));
+        let (root_at, along) = self.clamp_points();
+        p.sites.push((CLAMP_ROOT_SITE.into(), beam, root_at));
+        p.sites.push((CLAMP_ALONG_SITE.into(), beam, along));
         p.port(
             "beam_bottom",
             beam,
@@ -555,61 +544,5 @@ impl Component for BeamFrame {
     }
 }
 
-/// Width of the locking tabs that close boxes and hold the tie, mm.
-pub const LOCK_TAB_MM: f64 = 4.0;
-
-/// Gap between a wall box's panels and the base edge in the flat, mm
-/// (wider than any profile's smallest feature).
-pub const BOX_RELIEF_MM: f64 = 1.0;
-
 /// Root tab fold against the box side (mountain: away from the span).
 const ROOT_TAB_FOLD_DEG: f64 = -90.0;
-
-/// A wall's box tube: side, back, side, locking tab, hanging off the wall
-/// edge at flat x = `x_edge` (between flat y `ya`..`yb`), laid out toward
-/// `dir` (-1: left, +1: right). Faces are named `{wall}_side_a`,
-/// `{wall}_back`, `{wall}_side_b`, `{wall}_lock`.
-#[allow(clippy::too_many_arguments)]
-fn box_chain(
-    p: &mut Part,
-    wall: &str,
-    wall_face: usize,
-    x_edge: f64,
-    ya: f64,
-    yb: f64,
-    dir: f64,
-    ww: f64,
-    d: f64,
-) {
-    // The panels stop short of the base edge so they cut free of it.
-    let (ya, yb) = if ya.abs() < yb.abs() {
-        (ya + BOX_RELIEF_MM, yb)
-    } else {
-        (ya, yb - BOX_RELIEF_MM)
-    };
-    let h = yb - ya;
-    let widths = [
-        ("side_a", d),
-        ("back", ww),
-        ("side_b", d),
-        ("lock", LOCK_TAB_MM),
-    ];
-    let mut prev = wall_face;
-    let mut x = x_edge;
-    for (name, w) in widths {
-        let x1 = x + dir * w;
-        let f = p.face(
-            &format!("{wall}_{name}"),
-            Contour::rect(x.min(x1), ya, w, h),
-        );
-        // Axis oriented so each panel turns the same way round the tube.
-        let (a, b) = if dir < 0.0 {
-            (Point::new(x, ya), Point::new(x, yb))
-        } else {
-            (Point::new(x, yb), Point::new(x, ya))
-        };
-        p.fold([prev, f], a, b, -90.0);
-        prev = f;
-        x = x1;
-    }
-}

@@ -166,6 +166,17 @@ impl Component for BiasedContact {
             self.flap_width_mm / 2.0 - 0.5,
             "mm",
         )?;
+        // A corner arc shorter than the output grid cannot be drawn: 0 (square)
+        // or at least 0.05 mm.
+        if self.corner_radius_mm > 0.0 && self.corner_radius_mm < 0.05 {
+            return Err(Invalid::new(
+                "corner_radius_mm",
+                format!(
+                    "expected 0 (square) or at least 0.05 mm, found {}",
+                    self.corner_radius_mm
+                ),
+            ));
+        }
         check("bias_deg", self.bias_deg, 5.0, 90.0, "degrees")?;
         if self.box_depth_mm != 0.0 {
             check(
@@ -243,7 +254,7 @@ impl Component for BiasedContact {
         }
         if self.box_depth_mm > 0.0 {
             let d = self.box_depth_mm;
-            let lock = crate::components::beam_frame::LOCK_TAB_MM;
+            let lock = crate::components::tube::LOCK_TAB_MM;
             // Toward the beam: away from the flap, which folds over the
             // post's outer side; each lamination turns the film over.
             let ang = if (self.front_layers - 1).is_multiple_of(2) {

@@ -11,7 +11,7 @@
 
 use crate::compose::Part;
 use crate::error::{BuildError, Invalid};
-use crate::input::Design;
+use crate::input::{check_range, Design};
 use serde::de::DeserializeOwned;
 
 /// What a component needs to know about the rest of the design.
@@ -222,7 +222,17 @@ pub fn check_angle(key: &str, v: f64) -> Result<(), Invalid> {
 
 /// `lo <= v <= hi` for a component parameter.
 pub fn check(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), Invalid> {
-    crate::input::check_range(key, v, lo, hi, unit)
+    check_range(key, v, lo, hi, unit)
+}
+
+/// Checks an optional length: 0 leaves the feature out, anything else
+/// must lie in `lo..=hi` (a sliver thinner than `lo` cannot be cut or
+/// folded, and would leave faces of no area).
+pub fn check_or_zero(key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), Invalid> {
+    if v == 0.0 {
+        return Ok(());
+    }
+    check_range(key, v, lo, hi, &format!("{unit} (or 0 for none)"))
 }
 
 /// Adds a `width_mm` × `length_mm` face hanging below y = 0 with the
@@ -261,6 +271,8 @@ macro_rules! registry {
         pub const REGISTRY: &[Entry] = &[$(Entry::of::<$module::$ty>()),*];
     };
 }
+
+pub mod tube;
 
 registry! {
     beam_frame::BeamFrame,

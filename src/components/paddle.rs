@@ -14,7 +14,7 @@
 //!      +------+
 //! ```
 
-use super::{check, Component, Context};
+use super::{check, check_or_zero, Component, Context};
 use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
@@ -103,9 +103,9 @@ impl Component for Paddle {
             "mm (at least the connector width)",
         )?;
         check("blade_length_mm", self.blade_length_mm, 3.0, 100.0, "mm")?;
-        check("foot_length_mm", self.foot_length_mm, 0.0, 100.0, "mm")?;
+        check_or_zero("foot_length_mm", self.foot_length_mm, 0.5, 100.0, "mm")?;
         super::check_angle("foot_fold_deg", self.foot_fold_deg)?;
-        check("fence_mm", self.fence_mm, 0.0, 20.0, "mm")?;
+        check_or_zero("fence_mm", self.fence_mm, 0.5, 20.0, "mm")?;
         super::check_angle("fence_fold_deg", self.fence_fold_deg)?;
         Ok(())
     }

@@ -3,24 +3,19 @@
 //! request's `set` list as `--set` overrides, so every value is checked and
 //! every error worded as the command line words it.
 
-use super::limit::Limiter;
-use super::{assets, schema, MAX_BODY_BYTES};
+use super::{assets, schema};
 use crate::build::Built;
 use crate::error::{BuildError, InputError};
 use crate::export::{self, dxf::Version as DxfVersion, Format};
 use crate::fab::Profile;
 use crate::input::{self, Origins, Source};
 use crate::model::text;
-use axum::extract::{ConnectInfo, DefaultBodyLimit, Path, RawQuery, Request, State as AxState};
-use axum::http::{header, StatusCode};
-use axum::middleware::{self, Next};
+use axum::http::StatusCode;
 use axum::response::{IntoResponse, Response};
-use axum::routing::{get, post};
-use axum::{Json, Router};
+use axum::Json;
 use serde::Deserialize;
 use serde_json::{json, Value};
 use std::collections::HashMap;
-use std::net::SocketAddr;
 use std::sync::{Arc, Mutex};
 
 /// Most `set` overrides in one request.
@@ -36,6 +31,18 @@ pub struct State {
 }
 
 impl State {
+    /// The schema of a template, computed once per template name.
+    pub fn schema(&self, name: &str, source: &Source) -> Result<Arc<Value>, ApiError> {
+        if let Some(v) = self.schemas.lock().ok().and_then(|c| c.get(name).cloned()) {
+            return Ok(v);
+        }
+        let v = Arc::new(schema::of(source).map_err(ApiError::input)?);
+        if let Ok(mut cache) = self.schemas.lock() {
+            cache.insert(name.to_string(), v.clone());
+        }
+        Ok(v)
+    }
+
     /// The state with the command line's template, if any.
     #[must_use]
     pub fn new(extra: Option<Source>) -> State {
@@ -56,9 +63,9 @@ impl State {
     #[must_use]
     pub fn template_names(&self) -> Vec<String> {
         let mut v: Vec<String> = self.extra.iter().map(|(n, _)| n.clone()).collect();
-        for (n, _, _) in assets::TEMPLATES {
+        for n in assets::names() {
             if !v.iter().any(|x| x == n) {
-                v.push((*n).to_string());
+                v.push(n.to_string());
             }
         }
         v
@@ -419,189 +426,4 @@ pub fn sweep(l: &Loaded, s: &Settings) -> Result<Value, ApiError> {
         "window_a": p.window_a,
         "rows": rows,
     }))
-}
-
-type Shared = Arc<State>;
-
-async fn blocking<T: Send + 'static>(
-    f: impl FnOnce() -> Result<T, ApiError> + Send + 'static,
-) -> Result<T, ApiError> {
-    tokio::task::spawn_blocking(f).await.map_err(|_| ApiError {
-        status: StatusCode::INTERNAL_SERVER_ERROR,
-        message: "the request failed inside the server".into(),
-        key: None,
-    })?
-}
-
-fn body(
-    b: Result<Json<Settings>, axum::extract::rejection::JsonRejection>,
-) -> Result<Settings, ApiError> {
-    b.map(|Json(s)| s).map_err(|e| ApiError {
-        status: e.status(),
-        message: e.body_text(),
-        key: None,
-    })
-}
-
-async fn api_build(
-    AxState(st): AxState<Shared>,
-    b: Result<Json<Settings>, axum::extract::rejection::JsonRejection>,
-) -> Result<Json<Value>, ApiError> {
-    let s = body(b)?;
-    blocking(move || Ok(Json(build_answer(&load(&st, &s)?)))).await
-}
-
-async fn api_predict(
-    AxState(st): AxState<Shared>,
-    b: Result<Json<Settings>, axum::extract::rejection::JsonRejection>,
-) -> Result<Json<Value>, ApiError> {
-    let s = body(b)?;
-    blocking(move || Ok(Json(prediction(&load(&st, &s)?.built)))).await
-}
-
-async fn api_sweep(
-    AxState(st): AxState<Shared>,
-    b: Result<Json<Settings>, axum::extract::rejection::JsonRejection>,
-) -> Result<Json<Value>, ApiError> {
-    let s = body(b)?;
-    blocking(move || Ok(Json(sweep(&load(&st, &s)?, &s)?))).await
-}
-
-async fn api_templates(AxState(st): AxState<Shared>) -> Json<Value> {
-    Json(json!({
-        "templates": st.template_names(),
-        "profiles": crate::fab::profile::BUILT_IN,
-        "dxf_versions": ["r2000", "r12"],
-    }))
-}
-
-async fn api_schema(
-    AxState(st): AxState<Shared>,
-    RawQuery(q): RawQuery,
-) -> Result<Json<Value>, ApiError> {
-    let s = Settings::from_query(q.as_deref().unwrap_or(""))?;
-    let source = st.source(s.template.as_deref())?;
-    let name = s.template.clone().unwrap_or_default();
-    if let Ok(cache) = st.schemas.lock() {
-        if let Some(v) = cache.get(&name) {
-            return Ok(Json((**v).clone()));
-        }
-    }
-    let st2 = st.clone();
-    blocking(move || {
-        let v = Arc::new(schema::of(&source).map_err(ApiError::input)?);
-        if let Ok(mut cache) = st2.schemas.lock() {
-            cache.insert(name, v.clone());
-        }
-        Ok(Json((*v).clone()))
-    })
-    .await
-}
-
-async fn api_files(
-    AxState(st): AxState<Shared>,
-    Path(file): Path<String>,
-    RawQuery(q): RawQuery,
-) -> Result<Response, ApiError> {
-    let s = Settings::from_query(q.as_deref().unwrap_or(""))?;
-    blocking(move || {
-        let l = load(&st, &s)?;
-        let all = files(&l)?;
-        let (name, bytes) = all.into_iter().find(|(n, _)| *n == file).ok_or_else(|| ApiError {
-            status: StatusCode::NOT_FOUND,
-            message: format!(
-                "no file {:?} in this build; expected {}.EXT with EXT one of svg, dxf, fold, json, png, obj, md",
-                file.chars().take(80).collect::<String>(),
-                l.built.design.design.name
-            ),
-            key: None,
-        })?;
-        let ext = name.rsplit('.').next().unwrap_or("");
-        let mime = match ext {
-            "svg" => "image/svg+xml",
-            "png" => "image/png",
-            "json" | "fold" => "application/json",
-            "md" => "text/markdown; charset=utf-8",
-            _ => "application/octet-stream",
-        };
-        Ok((
-            [
-                (header::CONTENT_TYPE, mime.to_string()),
-                (
-                    header::CONTENT_DISPOSITION,
-                    format!("attachment; filename=\"{name}\""),
-                ),
-            ],
-            bytes,
-        )
-            .into_response())
-    })
-    .await
-}
-
-fn asset(mime: &'static str, text: &'static str) -> Response {
-    (
-        [
-            (header::CONTENT_TYPE, mime),
-            (header::CACHE_CONTROL, "no-cache"),
-        ],
-        text,
-    )
-        .into_response()
-}
-
-async fn not_found() -> ApiError {
-    ApiError {
-        status: StatusCode::NOT_FOUND,
-        message: "no such page; the editor is at /".into(),
-        key: None,
-    }
-}
-
-async fn rate_limit(
-    AxState(limiter): AxState<Arc<Limiter>>,
-    ConnectInfo(peer): ConnectInfo<SocketAddr>,
-    req: Request,
-    next: Next,
-) -> Response {
-    if limiter.allow(peer.ip()) {
-        next.run(req).await
-    } else {
-        ApiError {
-            status: StatusCode::TOO_MANY_REQUESTS,
-            message: "too many requests; slow down".into(),
-            key: None,
-        }
-        .into_response()
-    }
-}
-
-/// The routes: the page at `/`, the API under `/api/`.
-pub(super) fn router(state: Shared, limiter: Arc<Limiter>) -> Router {
-    let api = Router::new()
-        .route("/templates", get(api_templates))
-        .route("/schema", get(api_schema))
-        .route("/build", post(api_build))
-        .route("/predict", post(api_predict))
-        .route("/sweep", post(api_sweep))
-        .route("/files/{file}", get(api_files))
-        .fallback(not_found)
-        .layer(middleware::from_fn_with_state(limiter, rate_limit))
-        .layer(DefaultBodyLimit::max(MAX_BODY_BYTES));
-    Router::new()
-        .route(
-            "/",
-            get(|| async { asset("text/html; charset=utf-8", assets::INDEX_HTML) }),
-        )
-        .route(
-            "/style.css",
-            get(|| async { asset("text/css; charset=utf-8", assets::STYLE_CSS) }),
-        )
-        .route(
-            "/app.js",
-            get(|| async { asset("text/javascript; charset=utf-8", assets::APP_JS) }),
-        )
-        .nest("/api", api)
-        .fallback(not_found)
-        .with_state(state)
 }

@@ -11,6 +11,7 @@
 pub mod api;
 pub mod assets;
 mod limit;
+mod routes;
 pub mod schema;
 
 use std::net::{Ipv4Addr, SocketAddr, TcpListener};
@@ -129,7 +130,7 @@ impl Server {
     pub async fn serve(self) -> Result<(), ServeError> {
         let listener = tokio::net::TcpListener::from_std(self.listener).map_err(ServeError::Run)?;
         let limiter = Arc::new(limit::Limiter::new(self.opts.rate_per_s, self.opts.burst));
-        let app = api::router(self.state, limiter);
+        let app = routes::router(self.state, limiter);
         axum::serve(
             listener,
             app.into_make_service_with_connect_info::<SocketAddr>(),
