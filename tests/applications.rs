@@ -170,7 +170,8 @@ proptest! {
     fn swimmer_parameters_in_range_give_clean_sheets(
         blade in 6.0f64..16.0,
         blade_len in 6.0f64..14.0,
-        fence in 0.0f64..4.0,
+        // No fence, or one of at least 0.5 mm (a sliver cannot be cut).
+        fence in prop_oneof![Just(0.0f64), 0.5f64..4.0],
         fin in 4.0f64..14.0,
         bumper in 0.0f64..8.0,
         // The top stabilizers sit on the 14 mm end edges beside the tongues.

@@ -86,7 +86,7 @@ fn bad_requests_get_the_cli_message_and_the_server_keeps_serving() {
             &["period", "--set", "supply.bogus=1"],
         ),
         (
-            r#"{"set":["parts.osc.frame.span_mm=-3"]}"#,
+            r#"{"set":["parts.frame.span_mm=-3"]}"#,
             &["period", "--set", "parts.frame.span_mm=-3"],
         ),
         (r#"{"set":["noequals"]}"#, &["period", "--set", "noequals"]),

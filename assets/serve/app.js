@@ -215,7 +215,10 @@ function showBuild(v) {
   if (p.window_a) add("operating window", `${p.window_a[0].toFixed(3)} to ${p.window_a[1] === null ? "20+" : p.window_a[1].toFixed(3)} A`);
   if (p.half_periods_s) add("half-periods", p.half_periods_s.map((t) => t.toFixed(3)).join(" s, ") + " s");
   add("cooling time", p.t_cool_s.toFixed(3) + " s" + (p.cooling_ok ? "" : " (longer than a half-period)"));
-  if (p.stall) add("stall margin", p.stall.margin_n_per_mm.toFixed(3) + " N/mm");
+  if (p.stall) {
+    add("reset margin", `${p.stall.margin_n.toFixed(4)} N (reset force ${p.stall.reset_force_n.toFixed(4)} N, leftover ${p.stall.leftover_force_n.toFixed(4)} N)`);
+    add("stalls above", p.stall.i_stall_a === null ? "20+ A" : p.stall.i_stall_a.toFixed(4) + " A");
+  }
   for (const [k, val] of Object.entries(p)) {
     // Fields the model adds later (e.g. a tolerance band) show as they are.
     if (["model", "current_a", "t_osc_s", "half_periods_s", "duty_cycle", "i_min_a", "oscillates", "reasons", "warnings",

@@ -80,6 +80,7 @@ def main():
 
         page.goto(URL)
         page.wait_for_selector("#operating-point", timeout=30000)
+        check(page.inner_text("#err-global") == "", f"page error: {page.inner_text('#err-global')!r}")
         ref = cli("period").stdout.splitlines()[0].split(": ", 1)[1]
         check(page.inner_text("#headline") == ref, f"reference headline {page.inner_text('#headline')!r} != {ref!r}")
         if SHOT:
