@@ -11,7 +11,7 @@
 //!   +----------+
 //! ```
 
-use super::{check, Component, Context};
+use super::{check, check_or_zero, Component, Context};
 use crate::error::Invalid;
 use crate::compose::Part;
 use crate::geom::Contour;
@@ -70,12 +70,12 @@ impl Component for Agitator {
         )?;
         check("blade_length_mm", self.blade_length_mm, 4.0, 100.0, "mm")?;
         check("hole_pitch_mm", self.hole_pitch_mm, 1.0, 50.0, "mm")?;
-        check(
+        check_or_zero(
             "hole_mm",
             self.hole_mm,
-            0.0,
+            0.5,
             self.hole_pitch_mm - 1.0,
-            "mm (0 for none; 1 mm of film between holes)",
+            "mm (1 mm of film between holes)",
         )?;
         Ok(())
     }

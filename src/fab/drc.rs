@@ -7,6 +7,8 @@ pub use crate::finding::{Finding, Rule, Severity};
 use crate::geom::{point_segment_distance, Contour};
 use crate::sheet::{EdgeKind, Sheet};
 use kurbo::Point;
+use rstar::primitives::{GeomWithData, Line};
+use rstar::RTree;
 
 /// The design-rule check found errors: the sheet must not be cut.
 #[derive(Clone, Debug, thiserror::Error)]
@@ -94,7 +96,9 @@ fn narrowest(c: &Contour) -> Option<(f64, Point)> {
         pts.extend((0..steps).map(|i| a.lerp(b, i as f64 / steps as f64)));
     }
     let n = pts.len();
-    if n < 3 {
+    // A contour of no points, or one whose points a degenerate arc left
+    // undefined, has no width to measure (the tree cannot order NaN).
+    if n < 3 || pts.iter().any(|p| !p.is_finite()) {
         return None;
     }
     let mut s = vec![0.0; n + 1];
@@ -102,21 +106,56 @@ fn narrowest(c: &Contour) -> Option<(f64, Point)> {
         s[i + 1] = s[i] + pts[i].distance(pts[(i + 1) % n]);
     }
     let total = s[n];
+    // The segments in an R-tree: each point only looks at segments nearer
+    // than the narrowest width found so far, not at all n of them (the
+    // boxed frame's outline has some 1,500 samples; the all-pairs scan
+    // was most of the design-rule check's time).
+    type Seg = GeomWithData<Line<[f64; 2]>, usize>;
+    let segs: Vec<Seg> = (0..n)
+        .filter(|&j| pts[j] != pts[(j + 1) % n])
+        .map(|j| {
+            let (a, b) = (pts[j], pts[(j + 1) % n]);
+            GeomWithData::new(Line::new([a.x, a.y], [b.x, b.y]), j)
+        })
+        .collect();
+    let tree = RTree::bulk_load(segs);
+    // Width at p across segment j, if j is across the contour from p (not
+    // a neighbour along it): the distance, or None.
+    let across = |i: usize, p: Point, j: usize| -> Option<f64> {
+        let (a, b) = (pts[j], pts[(j + 1) % n]);
+        let ab = b - a;
+        let len2 = ab.hypot2();
+        let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
+        let d = p.distance(a + ab * t);
+        let along = (s[j] + t * len2.sqrt() - s[i]).abs();
+        (along.min(total - along) > 3.0 * d + 1.0).then_some(d)
+    };
     let mut best: Option<(f64, Point)> = None;
     for (i, &p) in pts.iter().enumerate() {
-        for j in 0..n {
-            let (a, b) = (pts[j], pts[(j + 1) % n]);
-            let ab = b - a;
-            let len2 = ab.hypot2();
-            if len2 == 0.0 {
-                continue;
+        let q = [p.x, p.y];
+        let d = match best {
+            // Only segments that could beat the best so far (a hair of
+            // slack: the tree's distance is computed another way).
+            Some((b, _)) => tree
+                .locate_within_distance(q, (b + 1e-9) * (b + 1e-9))
+                .filter_map(|g| across(i, p, g.data))
+                .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d)))),
+            // The first point: nearest first, until past the first width.
+            None => {
+                let mut m: Option<f64> = None;
+                for (g, d2) in tree.nearest_neighbor_iter_with_distance_2(q) {
+                    if m.is_some_and(|m| d2.sqrt() > m + 1e-9) {
+                        break;
+                    }
+                    if let Some(d) = across(i, p, g.data) {
+                        m = Some(m.map_or(d, |m| m.min(d)));
+                    }
+                }
+                m
             }
-            let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
-            let q = a + ab * t;
-            let d = p.distance(q);
-            let along = (s[j] + t * len2.sqrt() - s[i]).abs();
-            let path = along.min(total - along);
-            if path > 3.0 * d + 1.0 && best.is_none_or(|bst| d < bst.0) {
+        };
+        if let Some(d) = d {
+            if best.is_none_or(|bst| d < bst.0) {
                 best = Some((d, p));
             }
         }

@@ -210,3 +210,79 @@ fn the_gate_passes_warnings_and_stops_errors() {
         "{e}"
     );
 }
+
+/// The all-pairs width scan the R-tree search replaced, kept as the
+/// reference it must agree with.
+fn narrowest_all_pairs(c: &Contour) -> Option<(f64, Point)> {
+    let flat = c.flatten(0.01);
+    let mut pts = Vec::new();
+    for (k, &a) in flat.iter().enumerate() {
+        let b = flat[(k + 1) % flat.len()];
+        let steps = (a.distance(b) / SAMPLE_MM).ceil().max(1.0) as usize;
+        pts.extend((0..steps).map(|i| a.lerp(b, i as f64 / steps as f64)));
+    }
+    let n = pts.len();
+    let mut s = vec![0.0; n + 1];
+    for i in 0..n {
+        s[i + 1] = s[i] + pts[i].distance(pts[(i + 1) % n]);
+    }
+    let total = s[n];
+    let mut best: Option<(f64, Point)> = None;
+    for (i, &p) in pts.iter().enumerate() {
+        for j in 0..n {
+            let (a, b) = (pts[j], pts[(j + 1) % n]);
+            let ab = b - a;
+            let len2 = ab.hypot2();
+            if len2 == 0.0 {
+                continue;
+            }
+            let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
+            let d = p.distance(a + ab * t);
+            let along = (s[j] + t * len2.sqrt() - s[i]).abs();
+            if along.min(total - along) > 3.0 * d + 1.0 && best.is_none_or(|bst| d < bst.0) {
+                best = Some((d, p));
+            }
+        }
+    }
+    best
+}
+
+#[test]
+fn the_width_search_agrees_with_the_all_pairs_scan_on_every_template_outline() {
+    let mut n = 0;
+    for (name, _) in crate::input::include::BUILT_IN {
+        let src = crate::input::Source::built_in(name).unwrap();
+        let b = crate::build::build(&crate::input::load(&src, &[]).unwrap()).unwrap();
+        let contours = b
+            .sheet
+            .boundary_loops()
+            .into_iter()
+            .chain(b.sheet.holes.iter().map(|h| h.contour.clone()));
+        for c in contours {
+            let (fast, slow) = (narrowest(&c), narrowest_all_pairs(&c));
+            assert_eq!(fast, slow, "{name}: {c:?}");
+            n += 1;
+        }
+    }
+    assert!(n > 50, "{n} contours");
+}
+
+#[test]
+fn the_width_search_agrees_with_the_all_pairs_scan_on_stars() {
+    // Stars with spikes of varied depth: narrow necks in many directions.
+    for k in 3..12 {
+        let pts: Vec<Point> = (0..2 * k)
+            .map(|i| {
+                let a = std::f64::consts::PI * i as f64 / k as f64;
+                let r = if i % 2 == 0 {
+                    20.0
+                } else {
+                    2.0 + k as f64 * 0.7
+                };
+                Point::new(r * a.cos(), r * a.sin())
+            })
+            .collect();
+        let c = Contour::polygon(&pts);
+        assert_eq!(narrowest(&c), narrowest_all_pairs(&c), "{k} spikes");
+    }
+}
