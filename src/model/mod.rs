@@ -16,6 +16,7 @@ use crate::input::{Design, HeatModel, Preset};
 use beam::{snap_from_geometry, BeamGeometry};
 pub use limits::{Reason, SupplyModel};
 use serde::Serialize;
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 pub use thermal::ActuatorConstants;
 
@@ -109,7 +110,9 @@ pub struct Inputs {
     pub environment: Preset,
     /// Source of each input: `measured` (template), `geometry` (derived from
     /// the sheet), `default` (built-in constant), `template`.
-    pub sources: BTreeMap<String, String>,
+    /// (Static keys and mostly static texts: the tolerance analysis
+    /// resolves the inputs a thousand times per build.)
+    pub sources: BTreeMap<&'static str, Cow<'static, str>>,
 }
 
 /// λ of the `water` preset: the value that makes Eq. 2 give the measured
@@ -143,27 +146,27 @@ pub fn water_lambda_w_per_c() -> f64 {
 #[must_use]
 pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
     let mut sources = BTreeMap::new();
-    let mut src = |k: &str, v: &str| {
-        sources.insert(k.to_string(), v.to_string());
+    let mut src = |k: &'static str, v: Cow<'static, str>| {
+        sources.insert(k, v);
     };
     let env = &design.environment;
     let c_th_ref = match env.c_th_ws_per_c {
         Some(v) => {
-            src("c_th", "template");
+            src("c_th", "template".into());
             v
         }
         None => {
-            src("c_th", &format!("default ({} preset)", env.preset));
+            src("c_th", format!("default ({} preset)", env.preset).into());
             paper::C_TH_WS_PER_C
         }
     };
     let lambda_ref = match env.lambda_w_per_c {
         Some(v) => {
-            src("lambda", "template");
+            src("lambda", "template".into());
             v
         }
         None => {
-            src("lambda", &format!("default ({} preset)", env.preset));
+            src("lambda", format!("default ({} preset)", env.preset).into());
             match env.preset {
                 Preset::Water => water_lambda_w_per_c(),
                 Preset::ForcedAir | Preset::Custom => paper::LAMBDA_W_PER_C,
@@ -172,9 +175,9 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
     };
     let a = &design.actuator;
     for k in ["r", "k", "c_t"] {
-        src(k, "template (scaled to the actuator length)");
+        src(k, "template (scaled to the actuator length)".into());
     }
-    src("actuator_length", "geometry (folded sheet)");
+    src("actuator_length", "geometry (folded sheet)".into());
     let constants = |length_mm: f64| {
         let s = length_mm / a.reference_length_mm;
         let c_th = c_th_ref * s;
@@ -198,7 +201,8 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
             "template"
         } else {
             "C_th/λ divided by environment.cooling_ratio"
-        },
+        }
+        .into(),
     );
     let actuators = [
         constants(derived.actuator_length_mm[0]),
@@ -209,16 +213,17 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
     let m = &design.beam;
     let pick = |v: Option<f64>, g: f64| v.unwrap_or(g);
     let tag = |v: Option<f64>| if v.is_some() { "measured" } else { "geometry" };
-    src("w_rise", tag(m.w_rise_mm));
-    src("w_snap", tag(m.w_snap_mm));
-    src("f_snap", tag(m.f_snap_n));
+    src("w_rise", tag(m.w_rise_mm).into());
+    src("w_snap", tag(m.w_snap_mm).into());
+    src("f_snap", tag(m.f_snap_n).into());
     src(
         "w_snap_back",
         if m.w_snap_back_mm.is_some() {
             "measured"
         } else {
             "geometry (mirror of w_snap)"
-        },
+        }
+        .into(),
     );
     src(
         "f_snap_back",
@@ -226,7 +231,8 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
             "measured"
         } else {
             "same as f_snap"
-        },
+        }
+        .into(),
     );
     let w_rise = pick(m.w_rise_mm, geo.w_rise_mm);
     let w_snap = pick(m.w_snap_mm, geo.w_snap_mm);
@@ -258,8 +264,11 @@ pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
             derived.preload_n[1],
         ),
     ];
-    src("preload", "geometry (anchor distance minus tied length)");
-    src("current", "template");
+    src(
+        "preload",
+        "geometry (anchor distance minus tied length)".into(),
+    );
+    src("current", "template".into());
     Inputs {
         current_a: design.supply.current_a,
         switches: derived.switches,

@@ -104,7 +104,7 @@ pub fn constants(i: &Inputs, p: &Prediction) -> String {
         let _ = writeln!(s, "  note: {w}");
     }
     s.push_str("constants used:\n");
-    let src = |k: &str| i.sources.get(k).cloned().unwrap_or_default();
+    let src = |k: &str| i.sources.get(k).map(|s| s.to_string()).unwrap_or_default();
     for (n, a) in i.actuators.iter().enumerate().take(i.switches as usize) {
         let _ = writeln!(
             s,
