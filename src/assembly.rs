@@ -20,6 +20,7 @@ pub const SYMMETRY_TOLERANCE_MM: f64 = 0.05;
 
 /// Every assembly check. `parts`: each part's resolved parameters (from
 /// [`crate::build::Built::parts`]).
+#[must_use]
 pub fn check(
     sheet: &Sheet,
     folded: &Folded,
@@ -148,6 +149,7 @@ fn part_box(sheet: &Sheet, folded: &Folded, part: &str) -> Option<(DVec3, DVec3)
 /// Pairs `X_left` / `X_right` (or `X_left_Y` / `X_right_Y`) with the same
 /// parameters (switch number and box side aside) must mirror each other
 /// about the base's mid-plane x = const.
+#[must_use]
 pub fn symmetry(
     sheet: &Sheet,
     folded: &Folded,

@@ -82,6 +82,7 @@ fn plane(verts: &[DVec3], tris: &[[u32; 3]]) -> Option<(DVec3, f64)> {
 
 /// Faces that interpenetrate in any of `states`. `sheet` gives which
 /// faces share a fold.
+#[must_use]
 pub fn check(sheet: &Sheet, states: &[StableState], thickness_mm: f64) -> Vec<Finding> {
     let mut adjacent = std::collections::BTreeSet::new();
     for f in &sheet.folds {

@@ -36,12 +36,14 @@ pub const CLAMP_FIXITY_MIN: f64 = 0.9;
 pub mod section {
     /// Second moment of a solid rectangle b × t about its mid-plane,
     /// b t³ / 12, mm⁴ (a strip bending through its thickness).
+    #[must_use]
     pub fn rect_mm4(width_mm: f64, thickness_mm: f64) -> f64 {
         width_mm * thickness_mm.powi(3) / 12.0
     }
 
     /// `layers` glued film layers act as one plate of `layers · t`:
     /// b (n t)³ / 12, mm⁴.
+    #[must_use]
     pub fn laminate_mm4(width_mm: f64, thickness_mm: f64, layers: u32) -> f64 {
         rect_mm4(width_mm, thickness_mm * layers.max(1) as f64)
     }
@@ -49,6 +51,7 @@ pub mod section {
     /// Folded channel: a web `web_mm` wide (across the bending plane) with
     /// two flanges `flange_mm` deep (in the bending plane), wall `t`,
     /// about its centroidal axis parallel to the web, mm⁴.
+    #[must_use]
     pub fn channel_mm4(web_mm: f64, flange_mm: f64, t_mm: f64) -> f64 {
         let a_web = web_mm * t_mm;
         let a_fl = 2.0 * flange_mm * t_mm;
@@ -61,18 +64,21 @@ pub mod section {
 
     /// Closed box `width_mm` (across) × `depth_mm` (in the bending plane),
     /// wall `t`, thin-walled: b t d² / 2 + t d³ / 6, mm⁴.
+    #[must_use]
     pub fn box_mm4(width_mm: f64, depth_mm: f64, t_mm: f64) -> f64 {
         width_mm * t_mm * depth_mm * depth_mm / 2.0 + t_mm * depth_mm.powi(3) / 6.0
     }
 
     /// Torsion constant of a closed thin-walled box (Bredt):
     /// J = 4 A² t / perimeter, mm⁴.
+    #[must_use]
     pub fn box_torsion_mm4(width_mm: f64, depth_mm: f64, t_mm: f64) -> f64 {
         let a = width_mm * depth_mm;
         4.0 * a * a * t_mm / (2.0 * (width_mm + depth_mm))
     }
 
     /// Torsion constant of an open thin strip: J = b t³ / 3, mm⁴.
+    #[must_use]
     pub fn strip_torsion_mm4(width_mm: f64, t_mm: f64) -> f64 {
         width_mm * t_mm.powi(3) / 3.0
     }
@@ -80,12 +86,14 @@ pub mod section {
 
 /// Tip deflection of a cantilever of length `a` under an end load:
 /// P a³ / (3 E I), mm.
+#[must_use]
 pub fn cantilever_mm(load_n: f64, length_mm: f64, e_mpa: f64, i_mm4: f64) -> f64 {
     load_n * length_mm.powi(3) / (3.0 * e_mpa * i_mm4)
 }
 
 /// Deflection under the load of a simply supported beam of span `L`
 /// loaded at `a` from one support: P a² (L − a)² / (3 E I L), mm.
+#[must_use]
 pub fn simply_supported_mm(load_n: f64, a_mm: f64, span_mm: f64, e_mpa: f64, i_mm4: f64) -> f64 {
     let b = span_mm - a_mm;
     load_n * a_mm * a_mm * b * b / (3.0 * e_mpa * i_mm4 * span_mm)
@@ -93,16 +101,19 @@ pub fn simply_supported_mm(load_n: f64, a_mm: f64, span_mm: f64, e_mpa: f64, i_m
 
 /// Centre deflection of a beam fixed at both ends under a central load:
 /// P L³ / (192 E I), mm.
+#[must_use]
 pub fn fixed_fixed_centre_mm(load_n: f64, span_mm: f64, e_mpa: f64, i_mm4: f64) -> f64 {
     load_n * span_mm.powi(3) / (192.0 * e_mpa * i_mm4)
 }
 
 /// Euler load of a strip clamped at both ends: 4 π² E I / S², N.
+#[must_use]
 pub fn euler_clamped_n(e_mpa: f64, i_mm4: f64, span_mm: f64) -> f64 {
     4.0 * PI * PI * e_mpa * i_mm4 / (span_mm * span_mm)
 }
 
 /// Shear modulus from E and [`POISSON`], MPa.
+#[must_use]
 pub fn shear_modulus_mpa(e_mpa: f64) -> f64 {
     e_mpa / (2.0 * (1.0 + POISSON))
 }
@@ -320,6 +331,7 @@ fn clamp_result(inp: &Inputs, end: &str, g: f64) -> ClampResult {
 }
 
 /// Deflection of one post at the pull, mm.
+#[must_use]
 pub fn post_deflection_mm(
     p: &PostStructure,
     load_n: f64,

@@ -147,6 +147,7 @@ impl Fold {
     /// takes its assignment from: mountain below 0°, valley otherwise. A
     /// 0° crease (a flexible connector that rests flat) is a valley that
     /// is not folded, never a flat `F` edge.
+    #[must_use]
     pub fn layer(&self) -> Layer {
         if self.angle_deg < 0.0 {
             Layer::FoldMountain

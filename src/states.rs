@@ -194,6 +194,7 @@ fn side_away_from(beam: &BeamPose, tie: DVec3) -> f64 {
 
 /// Both stable states. `spans`: the actuators as (from, to) site names,
 /// switch 1 first.
+#[must_use]
 pub fn stable_states(
     sheet: &Sheet,
     beam: &BeamPose,

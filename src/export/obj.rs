@@ -12,6 +12,7 @@ use std::fmt::Write;
 pub const TOLERANCE_MM: f64 = crate::states::TOLERANCE_MM;
 
 /// A name as one OBJ token: letters, digits and `_` only.
+#[must_use]
 pub fn token(name: &str) -> String {
     let s: String = name
         .chars()
@@ -30,6 +31,7 @@ fn num(v: f64) -> f64 {
 }
 
 /// The OBJ text of one state.
+#[must_use]
 pub fn state_to_string(built: &Built, state: &StableState) -> String {
     let mut s = String::new();
     let _ = writeln!(
@@ -75,6 +77,7 @@ pub fn state_to_string(built: &Built, state: &StableState) -> String {
 }
 
 /// The OBJ text (stable state 1).
+#[must_use]
 pub fn to_string(built: &Built) -> String {
     match built.states.first() {
         Some(st) => state_to_string(built, st),

@@ -5,9 +5,9 @@
 //! material, part, face and site names, labels) and every sentence that
 //! quotes one passes through the function of the format it is written to:
 //!
-//! - [`dxf`]: one DXF group value (no line breaks, no control characters,
+//! - [`dxf()`]: one DXF group value (no line breaks, no control characters,
 //!   at most [`DXF_MAX_CHARS`]); [`dxf_r12`] also keeps to ASCII.
-//! - [`svg`]: SVG text content (control characters replaced; the svg
+//! - [`svg()`]: SVG text content (control characters replaced; the svg
 //!   crate's text nodes escape it).
 //! - [`svg_token`]: a name used as an SVG attribute token (class, id).
 //! - [`markdown`]: inline Markdown text that renders as the same text.
@@ -43,7 +43,7 @@ pub fn dxf(s: &str) -> String {
         .collect()
 }
 
-/// A DXF R12 group value: as [`dxf`], and plain ASCII (anything else
+/// A DXF R12 group value: as [`dxf()`], and plain ASCII (anything else
 /// becomes `?`), as R12 readers expect.
 #[must_use]
 pub fn dxf_r12(s: &str) -> String {

@@ -402,6 +402,7 @@ fn nearest_part(sheet: &Sheet, p: Point) -> String {
 
 /// The sheet's checks plus the folded device's: the mechanics findings
 /// (frame, posts, clamps) and the assembly findings of the build.
+#[must_use]
 pub fn check_design(
     built: &crate::build::Built,
     profile: &Profile,
@@ -413,6 +414,7 @@ pub fn check_design(
 }
 
 /// [`check_all`] plus the folded device's findings (see [`check_design`]).
+#[must_use]
 pub fn check_built(
     built: &crate::build::Built,
     profile: &Profile,

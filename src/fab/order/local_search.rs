@@ -1,0 +1,240 @@
+//! Local search on one level: 2-opt and Or-opt moves from neighbour
+//! lists, and entry re-picking on closed contours.
+
+use super::tour::Planner;
+use super::{arr, End, Pt, Unit, GAIN_MM, NEIGHBOURS, OR_RUN, ROUNDS};
+use kurbo::Point;
+use rstar::RTree;
+
+impl Planner<'_> {
+    pub(super) fn can_flip(&self, u: &Unit) -> bool {
+        match u {
+            Unit::Node { node, .. } => !self.nodes[*node].closed,
+            Unit::Block { .. } => true,
+        }
+    }
+
+    pub(super) fn flip(&self, u: &mut Unit) {
+        match u {
+            Unit::Node { node, e } => {
+                if !self.nodes[*node].closed {
+                    *e = 1 - *e;
+                }
+            }
+            Unit::Block { e, .. } => *e = 1 - *e,
+        }
+    }
+
+    /// Cost from `from` to whatever follows position `p`: the next unit's
+    /// entry, or the level's end.
+    pub(super) fn succ(&self, seq: &[Unit], p: usize, from: Point, end: &End) -> f64 {
+        match seq.get(p + 1) {
+            Some(u) => from.distance(self.entry(u)),
+            None => end.cost(from),
+        }
+    }
+
+    /// 2-opt and Or-opt moves from neighbour lists, and entry re-picking,
+    /// on a level from `head` to `end`.
+    pub(super) fn improve(&self, seq: &mut Vec<Unit>, head: Point, end: &End) {
+        let n = seq.len();
+        if n < 2 {
+            self.repick(seq, head, end);
+            return;
+        }
+        // Neighbour lists by unit identity (its index in `ids`).
+        let reps: Vec<Pt> = seq
+            .iter()
+            .enumerate()
+            .map(|(i, u)| Pt::new(arr(self.rep(u)), i))
+            .collect();
+        let tree = RTree::bulk_load(reps.clone());
+        let k = NEIGHBOURS.min(n - 1);
+        let nbrs: Vec<Vec<usize>> = reps
+            .iter()
+            .map(|r| {
+                tree.nearest_neighbor_iter(*r.geom())
+                    .filter(|q| q.data != r.data)
+                    .take(k)
+                    .map(|q| q.data)
+                    .collect()
+            })
+            .collect();
+        let head_nbrs: Vec<usize> = tree
+            .nearest_neighbor_iter(arr(head))
+            .take(k)
+            .map(|q| q.data)
+            .collect();
+        // ids[p]: identity of the unit at position p; pos[id]: its position.
+        let mut ids: Vec<usize> = (0..n).collect();
+        let mut pos: Vec<usize> = (0..n).collect();
+        let mut cands: Vec<usize> = Vec::with_capacity(2 * k + 1);
+        for _ in 0..ROUNDS {
+            let mut improved = false;
+            // 2-opt: reverse seq[i..=j] (j == i flips one open path).
+            let mut i = 0;
+            while i < n {
+                let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+                let from_prev = if i == 0 {
+                    &head_nbrs
+                } else {
+                    &nbrs[ids[i - 1]]
+                };
+                cands.clear();
+                cands.extend(from_prev.iter().map(|&v| pos[v]));
+                cands.extend(
+                    nbrs[ids[i]]
+                        .iter()
+                        .map(|&v| pos[v])
+                        .filter(|&p| p > 0)
+                        .map(|p| p - 1),
+                );
+                cands.push(i);
+                let mut moved = false;
+                let ei = self.entry(&seq[i]);
+                for &j in &cands {
+                    if j < i || j >= n || (j == i && !self.can_flip(&seq[i])) {
+                        continue;
+                    }
+                    let xj = self.exit(&seq[j]);
+                    let old = x.distance(ei) + self.succ(seq, j, xj, end);
+                    let new = x.distance(xj) + self.succ(seq, j, ei, end);
+                    if new < old - GAIN_MM {
+                        seq[i..=j].reverse();
+                        ids[i..=j].reverse();
+                        for p in i..=j {
+                            self.flip(&mut seq[p]);
+                            pos[ids[p]] = p;
+                        }
+                        improved = true;
+                        moved = true;
+                        break;
+                    }
+                }
+                if !moved {
+                    i += 1;
+                }
+            }
+            // Or-opt: move a run of units elsewhere, either way.
+            for len in 1..=OR_RUN.min(n - 1) {
+                let mut i = 0;
+                while i + len <= n {
+                    if self.or_move(seq, &mut ids, &mut pos, &nbrs, i, len, head, end) {
+                        improved = true;
+                    } else {
+                        i += 1;
+                    }
+                }
+            }
+            if self.repick(seq, head, end) {
+                improved = true;
+            }
+            if !improved {
+                break;
+            }
+        }
+    }
+
+    /// Tries to move seq[i..i+len] next to a neighbour; returns whether it
+    /// moved.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn or_move(
+        &self,
+        seq: &mut Vec<Unit>,
+        ids: &mut Vec<usize>,
+        pos: &mut [usize],
+        nbrs: &[Vec<usize>],
+        i: usize,
+        len: usize,
+        head: Point,
+        end: &End,
+    ) -> bool {
+        let n = seq.len();
+        let last = i + len - 1;
+        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+        let (ei, xl) = (self.entry(&seq[i]), self.exit(&seq[last]));
+        let gain = x.distance(ei) + self.succ(seq, last, xl, end) - self.succ(seq, last, x, end);
+        if gain <= GAIN_MM {
+            return false;
+        }
+        // Reversed run: enters at the last unit's exit, leaves at the first
+        // unit's entry (open paths flip; closed ones keep their vertex).
+        let mut best: Option<(f64, usize, bool)> = None;
+        for &v in nbrs[ids[i]].iter().chain(nbrs[ids[last]].iter()) {
+            let p = pos[v];
+            // Insert between positions q-1 and q (q in 0..=n), outside the run.
+            for q in [p, p + 1] {
+                if q >= i && q <= last + 1 {
+                    continue;
+                }
+                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
+                let to_b = |from: Point| match seq.get(q) {
+                    Some(u) => from.distance(self.entry(u)),
+                    None => end.cost(from),
+                };
+                let base = to_b(a);
+                let fwd = a.distance(ei) + to_b(xl) - base;
+                let rev = a.distance(xl) + to_b(ei) - base;
+                for (cost, r) in [(fwd, false), (rev, true)] {
+                    if gain - cost > GAIN_MM && best.is_none_or(|(c, _, _)| cost < c) {
+                        best = Some((cost, q, r));
+                    }
+                }
+            }
+        }
+        let Some((_, q, rev)) = best else {
+            return false;
+        };
+        let mut run: Vec<Unit> = seq.drain(i..=last).collect();
+        let mut run_ids: Vec<usize> = ids.drain(i..=last).collect();
+        if rev {
+            run.reverse();
+            run_ids.reverse();
+            for u in &mut run {
+                self.flip(u);
+            }
+        }
+        let at = if q > last { q - len } else { q };
+        seq.splice(at..at, run);
+        ids.splice(at..at, run_ids);
+        let (lo, hi) = (i.min(at), (last + 1).max(at + len));
+        for p in lo..hi.min(n) {
+            pos[ids[p]] = p;
+        }
+        true
+    }
+
+    /// Re-picks each closed node's entry vertex between its neighbours.
+    pub(super) fn repick(&self, seq: &mut [Unit], head: Point, end: &End) -> bool {
+        let mut changed = false;
+        for p in 0..seq.len() {
+            let prev = if p == 0 { head } else { self.exit(&seq[p - 1]) };
+            let next = seq.get(p + 1).map(|u| self.entry(u));
+            if let Unit::Node { node, e } = &mut seq[p] {
+                let n = &self.nodes[*node];
+                if !n.closed {
+                    continue;
+                }
+                let cost = |q: Point| {
+                    prev.distance(q)
+                        + match next {
+                            Some(x) => q.distance(x),
+                            None => end.cost(q),
+                        }
+                };
+                let mut best = (cost(n.pts[*e]), *e);
+                for (k, &q) in n.pts.iter().enumerate() {
+                    let c = cost(q);
+                    if c < best.0 - GAIN_MM {
+                        best = (c, k);
+                    }
+                }
+                if best.1 != *e {
+                    *e = best.1;
+                    changed = true;
+                }
+            }
+        }
+        changed
+    }
+}

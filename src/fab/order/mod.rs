@@ -1,0 +1,404 @@
+//! Cut order: one tour over every part on the sheet that keeps the cut
+//! precedence.
+//!
+//! **Precedence.** Every item inside a closed cut contour (holes,
+//! perforations, scores, engraving, whole parts placed in a cut-out) runs
+//! before that contour, across layers, so nothing is cut, scored or marked
+//! after the piece that holds it has been freed. With the profile's
+//! `marks_first`, all engraving and scoring runs before any cut. Items that
+//! the tool does not make ([`Op::Info`]) are not part of the tour; they
+//! follow it in layer order.
+//!
+//! **Tour.** The closed cut contours form a containment tree (each item's
+//! parent is the smallest closed cut contour around it). The tour is built
+//! level by level: the children of a contour (leaf items, and nested
+//! contours with their own contents as blocks) are ordered by nearest
+//! neighbour from the head (an R-tree of entry points, rstar), then
+//! improved by 2-opt and Or-opt moves drawn from neighbour lists (the
+//! nearest units by R-tree), and each closed contour's entry vertex is
+//! re-picked between its neighbours. A level runs from the head towards
+//! the next unit of the level above, so a part's contents end near where
+//! the tour goes next; the contour itself is entered at its vertex that
+//! costs least between the last content item and that target. The parts
+//! of a level are ordered inside in parallel (rayon), each from the outline
+//! vertex of the part before it nearest to where it starts; the result does
+//! not depend on the threads. Moves only
+//! reorder units of one level, so precedence holds by construction (and is
+//! counted again at the end). Closed contours enter and leave at the same
+//! vertex; open paths may run either way. Paths are oriented once, at the
+//! end: the search works on vertex indices, not copies.
+//!
+//! **Lower bound.** Any order's travel is at least the weight of a minimum
+//! spanning tree over the items and the start point, with the distance
+//! between two items the shortest move between their entry points. That
+//! tree is exact: Kruskal's algorithm over the Delaunay triangulation of
+//! the entry points (delaunator), which contains the Euclidean minimum
+//! spanning tree, with an item's own points joined at no cost.
+
+use super::{FabPath, Item, Op};
+use crate::geom::Contour;
+use kurbo::{BezPath, Point, Rect, Shape};
+use rstar::primitives::GeomWithData;
+use rstar::RTree;
+
+/// A closed outline cut as several open pieces (holding tabs).
+#[derive(Clone, Debug)]
+pub struct TabGroup {
+    /// Indices of the pieces in the item list.
+    pub members: Vec<usize>,
+    /// The closed contour the pieces make up, mm.
+    pub contour: Contour,
+}
+
+/// The ordered items and the figures of the order.
+#[derive(Clone, Debug)]
+pub struct Ordered {
+    /// Items in the order the tool runs them (entry vertex first, open
+    /// paths in the direction they are run), then the items not made.
+    pub items: Vec<Item>,
+    /// Tool-up travel of the order, mm.
+    pub travel_mm: f64,
+    /// Tool-up travel of the nearest-neighbour tour before local search,
+    /// mm (a baseline; never shorter than `travel_mm`).
+    pub greedy_mm: f64,
+    /// Minimum-spanning-tree lower bound on the travel of any order, mm.
+    pub lower_bound_mm: f64,
+    /// Items run after a closed cut contour that holds them (always 0).
+    pub precedence_violations: usize,
+}
+
+/// Neighbours per unit in the local search.
+const NEIGHBOURS: usize = 8;
+/// Longest run an Or-opt move carries (a perforated fold's dashes).
+const OR_RUN: usize = 8;
+/// Improvement rounds per level at most.
+const ROUNDS: usize = 4;
+/// Smallest accepted gain, mm.
+const GAIN_MM: f64 = 1e-9;
+
+type Pt = GeomWithData<[f64; 2], usize>;
+
+fn arr(p: Point) -> [f64; 2] {
+    [p.x, p.y]
+}
+
+/// One item of the tour: its candidate entry points.
+struct Node {
+    /// Closed: every vertex (entry and exit); open: start and end.
+    pts: Vec<Point>,
+    closed: bool,
+    /// 0 marks (engrave, score) when they run first, else 1.
+    phase: u8,
+    /// Container holding it (not counting its own group).
+    parent: Option<usize>,
+    /// Container it is a member of (closed cut contours, tab pieces).
+    member_of: Option<usize>,
+}
+
+/// A closed cut contour: its members (one closed item or the tab pieces).
+struct Container {
+    members: Vec<usize>,
+    path: BezPath,
+    area: f64,
+    bbox: Rect,
+    parent: Option<usize>,
+    /// Leaf nodes directly inside (not members of any container).
+    leaves: Vec<usize>,
+    /// Containers directly inside.
+    inner: Vec<usize>,
+}
+
+/// A unit of one level: a node with its current entry choice, or a block
+/// (a container whose contents and members are ordered recursively).
+#[derive(Clone, Copy, Debug)]
+enum Unit {
+    Node {
+        node: usize,
+        e: usize,
+    },
+    /// A block runs from one of its two ends to the other (either way):
+    /// its work's two entry points farthest apart, roughly, so a tour of
+    /// blocks knows that crossing a part moves the head.
+    Block {
+        cont: usize,
+        ends: [Point; 2],
+        e: usize,
+    },
+}
+
+/// What a level's last unit moves on to: through one of `via` (the entry
+/// vertices of the closed contour that follows, if any) to `to`.
+struct End<'a> {
+    via: &'a [Point],
+    to: Option<Point>,
+}
+
+impl End<'_> {
+    /// Cost from `p` to the end, mm.
+    fn cost(&self, p: Point) -> f64 {
+        let leg = |q: Point| self.to.map_or(0.0, |t| q.distance(t));
+        if self.via.is_empty() {
+            leg(p)
+        } else {
+            self.via
+                .iter()
+                .map(|&v| p.distance(v) + leg(v))
+                .fold(f64::INFINITY, f64::min)
+        }
+    }
+}
+
+mod bound;
+mod local_search;
+mod precedence;
+#[cfg(test)]
+mod tests;
+mod tour;
+
+use tour::Planner;
+
+/// A point strictly inside an item's path's first segment (its midpoint;
+/// for a closed path that is on its own boundary and inside anything
+/// around it).
+fn probe(p: &FabPath) -> Point {
+    let n = p.vertices.len();
+    if n == 1 {
+        return p.vertices[0].p;
+    }
+    let s = crate::geom::Segment {
+        a: p.vertices[0].p,
+        b: p.vertices[1 % n].p,
+        bulge: p.vertices[0].bulge,
+    };
+    match s.arc_center_radius() {
+        // The arc's midpoint: along the bisector of the chord.
+        Some((c, r)) if s.bulge != 0.0 => {
+            let m = s.a.midpoint(s.b);
+            let d = m - c;
+            let len = d.hypot();
+            if len < 1e-12 {
+                // Half circle: the point a quarter turn from a.
+                let v = s.a - c;
+                let rot = if s.bulge > 0.0 {
+                    kurbo::Vec2::new(-v.y, v.x)
+                } else {
+                    kurbo::Vec2::new(v.y, -v.x)
+                };
+                return c + rot;
+            }
+            let side = if s.bulge.abs() > 1.0 { -1.0 } else { 1.0 };
+            c + d * (side * r / len)
+        }
+        _ => s.a.midpoint(s.b),
+    }
+}
+
+/// Orders `items` into one tour from `start` that keeps the cut
+/// precedence (see the module docs). `tabs` lists outlines cut as open
+/// pieces. With `marks_first`, engraving and scoring run before any cut.
+pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: bool) -> Ordered {
+    // Items the tool makes; the rest follow in layer order.
+    let made: Vec<usize> = (0..items.len())
+        .filter(|&i| items[i].op != Op::Info)
+        .collect();
+    let mut node_of = vec![usize::MAX; items.len()];
+    let mut nodes: Vec<Node> = Vec::with_capacity(made.len());
+    for &i in &made {
+        node_of[i] = nodes.len();
+        let it = &items[i];
+        let pts = if it.path.closed {
+            it.path.vertices.iter().map(|v| v.p).collect()
+        } else {
+            vec![it.path.start(), it.path.end()]
+        };
+        nodes.push(Node {
+            pts,
+            closed: it.path.closed,
+            phase: if marks_first && matches!(it.op, Op::Engrave | Op::Score) {
+                0
+            } else {
+                1
+            },
+            parent: None,
+            member_of: None,
+        });
+    }
+    // Containers: closed cuts and tab groups.
+    let mut conts: Vec<Container> = Vec::new();
+    let mut add = |members: Vec<usize>, c: &Contour, nodes: &mut Vec<Node>| {
+        let path = c.to_bez_path();
+        let id = conts.len();
+        for &m in &members {
+            nodes[m].member_of = Some(id);
+        }
+        conts.push(Container {
+            members,
+            area: path.area().abs(),
+            bbox: path.bounding_box(),
+            path,
+            parent: None,
+            leaves: Vec::new(),
+            inner: Vec::new(),
+        });
+    };
+    for &i in &made {
+        let it = &items[i];
+        if it.op == Op::Cut && it.path.closed {
+            let c = Contour {
+                vertices: it.path.vertices.clone(),
+            };
+            add(vec![node_of[i]], &c, &mut nodes);
+        }
+    }
+    for g in tabs {
+        let members: Vec<usize> = g
+            .members
+            .iter()
+            .map(|&i| node_of[i])
+            .filter(|&n| n != usize::MAX)
+            .collect();
+        if !members.is_empty() {
+            add(members, &g.contour, &mut nodes);
+        }
+    }
+    // Containment: the smallest container around each node's probe point
+    // (for a member, around its container's, larger than it).
+    type Bx = GeomWithData<rstar::primitives::Rectangle<[f64; 2]>, usize>;
+    let boxes: Vec<Bx> = conts
+        .iter()
+        .enumerate()
+        .map(|(k, c)| {
+            Bx::new(
+                rstar::primitives::Rectangle::from_corners(
+                    [c.bbox.x0, c.bbox.y0],
+                    [c.bbox.x1, c.bbox.y1],
+                ),
+                k,
+            )
+        })
+        .collect();
+    let ctree = RTree::bulk_load(boxes);
+    let smallest_around = |p: Point, own: Option<usize>| -> Option<usize> {
+        let own_area = own.map(|o| (conts[o].area, o));
+        ctree
+            .locate_all_at_point(arr(p))
+            .map(|b| b.data)
+            .filter(|&k| Some(k) != own)
+            .filter(|&k| own_area.is_none_or(|(a, o)| (conts[k].area, k) > (a, o)))
+            .filter(|&k| conts[k].path.contains(p))
+            .min_by(|&a, &b| conts[a].area.total_cmp(&conts[b].area).then(a.cmp(&b)))
+    };
+    for (k, &i) in made.iter().enumerate() {
+        let own = nodes[k].member_of;
+        if own.is_none() {
+            nodes[k].parent = smallest_around(probe(&items[i].path), None);
+        }
+    }
+    let cont_parents: Vec<Option<usize>> = (0..conts.len())
+        .map(|k| smallest_around(probe(&items[made[conts[k].members[0]]].path), Some(k)))
+        .collect();
+    for (c, p) in conts.iter_mut().zip(cont_parents) {
+        c.parent = p;
+    }
+    for (k, n) in nodes.iter().enumerate() {
+        if let (None, Some(p)) = (n.member_of, n.parent) {
+            conts[p].leaves.push(k);
+        }
+    }
+    for k in 0..conts.len() {
+        if let Some(p) = conts[k].parent {
+            conts[p].inner.push(k);
+        }
+        for &m in &conts[k].members.clone() {
+            nodes[m].parent = conts[k].parent;
+        }
+    }
+    let top_leaves: Vec<usize> = (0..nodes.len())
+        .filter(|&k| nodes[k].member_of.is_none() && nodes[k].parent.is_none())
+        .collect();
+    let top_inner: Vec<usize> = (0..conts.len())
+        .filter(|&k| conts[k].parent.is_none())
+        .collect();
+    let planner = Planner {
+        nodes: &nodes,
+        conts: &conts,
+    };
+    let run = |search: bool| -> (Vec<(usize, usize)>, f64) {
+        let mut out = Vec::with_capacity(nodes.len());
+        let mut head = start;
+        let phases: &[u8] = if marks_first { &[0, 1] } else { &[1] };
+        for &ph in phases {
+            planner.level(
+                &top_leaves,
+                &top_inner,
+                &[],
+                ph,
+                &mut head,
+                None,
+                search,
+                &mut out,
+            );
+        }
+        let mut seq: Vec<Unit> = out
+            .iter()
+            .map(|&(node, e)| Unit::Node { node, e })
+            .collect();
+        let free = End { via: &[], to: None };
+        if search {
+            // Parts were ordered from estimated starts: re-pick the entry
+            // vertices along the joined tour (a linear pass).
+            for _ in 0..2 {
+                if !planner.repick(&mut seq, start, &free) {
+                    break;
+                }
+            }
+        }
+        let t = planner.travel(&seq, start, &free);
+        let out = seq
+            .iter()
+            .map(|u| match *u {
+                Unit::Node { node, e } => (node, e),
+                Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
+            })
+            .collect();
+        (out, t)
+    };
+    let (greedy, greedy_mm) = run(false);
+    let (best, travel_mm) = run(true);
+    let (chosen, travel_mm) = if travel_mm <= greedy_mm {
+        (best, travel_mm)
+    } else {
+        (greedy, greedy_mm)
+    };
+    let precedence_violations = precedence::violations(&nodes, &conts, &chosen);
+    let lower_bound_mm = bound::lower_bound(&nodes, start);
+    // Orient the paths once, in the chosen order.
+    let mut slots: Vec<Option<Item>> = items.into_iter().map(Some).collect();
+    let mut out: Vec<Item> = Vec::with_capacity(slots.len());
+    for &(node, e) in &chosen {
+        let mut it = slots[made[node]].take().expect("each item once");
+        if it.path.closed {
+            if e != 0 {
+                it.path = it.path.rotated(e);
+            }
+        } else if e == 1 {
+            it.path = it.path.reversed();
+        }
+        out.push(it);
+    }
+    for layer in super::LAYER_ORDER {
+        for s in slots.iter_mut() {
+            if s.as_ref().is_some_and(|i| i.layer == layer) {
+                out.extend(s.take());
+            }
+        }
+    }
+    out.extend(slots.into_iter().flatten());
+    Ordered {
+        items: out,
+        travel_mm,
+        greedy_mm,
+        lower_bound_mm,
+        precedence_violations,
+    }
+}

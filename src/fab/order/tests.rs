@@ -1,0 +1,66 @@
+//! Unit tests of the planner.
+
+use super::*;
+use crate::fab::Item;
+use crate::sheet::Layer;
+
+fn item(path: FabPath, layer: Layer) -> Item {
+    Item {
+        layer,
+        op: Op::Cut,
+        path,
+        part: "p".into(),
+        what: crate::fab::What::Outline,
+        fold_deg: None,
+    }
+}
+
+#[test]
+fn holes_come_before_the_outline_around_them_and_the_bound_holds() {
+    // Two squares side by side, each with two holes.
+    let mut items = Vec::new();
+    for k in 0..2 {
+        let x = 30.0 * k as f64;
+        items.push(item(
+            FabPath::closed(Contour::rect(x, 0.0, 20.0, 20.0)),
+            Layer::CutOuter,
+        ));
+        for h in [4.0, 12.0] {
+            items.push(item(
+                FabPath::closed(Contour::rect(x + h, 8.0, 3.0, 3.0)),
+                Layer::CutInner,
+            ));
+        }
+    }
+    let o = order(items, &[], Point::ZERO, false);
+    assert_eq!(o.precedence_violations, 0);
+    let outline_at: Vec<usize> = (0..o.items.len())
+        .filter(|&i| o.items[i].layer == Layer::CutOuter)
+        .collect();
+    // One square's holes, its outline, the other's holes, its outline.
+    assert_eq!(outline_at, vec![2, 5]);
+    assert!(o.lower_bound_mm > 0.0 && o.lower_bound_mm <= o.travel_mm + 1e-9);
+    assert!(o.travel_mm <= o.greedy_mm + 1e-9);
+}
+
+#[test]
+fn the_bound_is_the_spanning_tree_of_points_in_a_row() {
+    // Five short lines along x, 10 mm apart end to start: the bound is
+    // the four 8 mm gaps plus the 1 mm from the start point.
+    let items: Vec<Item> = (0..5)
+        .map(|k| {
+            let x = 1.0 + 10.0 * k as f64;
+            item(
+                FabPath::line(Point::new(x, 0.0), Point::new(x + 2.0, 0.0)),
+                Layer::FoldValley,
+            )
+        })
+        .collect();
+    let o = order(items, &[], Point::ZERO, false);
+    assert!(
+        (o.lower_bound_mm - 33.0).abs() < 1e-9,
+        "{}",
+        o.lower_bound_mm
+    );
+    assert!((o.travel_mm - 33.0).abs() < 1e-9, "{}", o.travel_mm);
+}

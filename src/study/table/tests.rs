@@ -1,0 +1,84 @@
+//! Unit tests of the sweep tables.
+
+use super::number::num;
+use super::*;
+use crate::input::Source;
+use crate::study::Vary;
+use crate::study::{sweep, Study};
+
+#[test]
+fn numbers_read_as_the_standard_formatter_writes_them() {
+    let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+    let check = |v: f64| {
+        let mut s = String::new();
+        num(&mut s, v);
+        assert_eq!(s, format!("{v}"), "{v:e}");
+    };
+    for v in [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        0.5,
+        1e-7,
+        1.5e-7,
+        123456.0,
+        1e15,
+        1e16,
+        1.25e17,
+        1e21,
+        1e-300,
+        5e-324,
+        f64::MAX,
+        f64::MIN_POSITIVE,
+        0.1 + 0.2,
+        -2.5e-5,
+        0.538907886,
+    ] {
+        check(v);
+    }
+    for _ in 0..200_000 {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        let v = f64::from_bits(x);
+        if v.is_finite() {
+            check(v);
+        }
+        // Sweep-sized values too, and values with short expansions
+        // (where two shortest forms can tie).
+        check((x >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 1.0);
+        check((x >> 40) as f64 / (1u64 << (x % 40)) as f64);
+        check(-((x >> 20) as f64) * 0.25);
+    }
+}
+
+#[test]
+fn streamed_tables_are_the_same_bytes_as_the_whole_ones() {
+    let st = Study::new(Source::reference(), Vec::new(), Vec::new()).unwrap();
+    let vary = vec![
+        Vary::parse("supply.current_a=0.5:0.7:0.02").unwrap(),
+        Vary::parse("actuator.length_mm=60:70:5").unwrap(),
+    ];
+    let rows = sweep(&st, &vary, &|_| {}).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let s = write_sweep(
+        &st,
+        &vary,
+        dir.path(),
+        "t",
+        &SweepFormat::ALL,
+        &|_| {},
+        &crate::plot::sweep_svg,
+    )
+    .unwrap();
+    assert_eq!(s.points, 11 * 3);
+    assert_eq!(s.oscillating, rows.iter().filter(|r| r.oscillates).count());
+    assert!(s.oscillating > 0 && s.oscillating < s.points);
+    let read = |e: &str| std::fs::read_to_string(dir.path().join(format!("t.{e}"))).unwrap();
+    assert_eq!(read("csv"), csv(&vary, &rows));
+    assert_eq!(read("json"), json(&vary, &rows));
+    assert_eq!(read("svg"), crate::plot::sweep_svg(&vary, &rows));
+    // Only the three files are left.
+    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 3);
+}
