@@ -93,6 +93,9 @@ struct Node {
     parent: Option<usize>,
     /// Container it is a member of (closed cut contours, tab pieces).
     member_of: Option<usize>,
+    /// Every container that holds any of its probe points (for a member,
+    /// its container's), sorted: the precedence check counts against each.
+    holders: Vec<usize>,
 }
 
 /// A closed cut contour: its members (one closed item or the tab pieces).
@@ -193,6 +196,18 @@ fn probe(p: &FabPath) -> Point {
     }
 }
 
+/// The points that place an item in the containment tree: [`probe`] and
+/// every vertex. One point is not enough: a perforation's dash can have its
+/// midpoint exactly on the outline's edge at a notch (inside or outside
+/// depending on where the contour starts) while its ends lie on the part;
+/// any point strictly inside a contour puts the item under it.
+fn probes(p: &FabPath) -> Vec<Point> {
+    let mut out = Vec::with_capacity(p.vertices.len() + 1);
+    out.push(probe(p));
+    out.extend(p.vertices.iter().map(|v| v.p));
+    out
+}
+
 /// Orders `items` into one tour from `start` that keeps the cut
 /// precedence (see the module docs). `tabs` lists outlines cut as open
 /// pieces. With `marks_first`, engraving and scoring run before any cut.
@@ -221,6 +236,7 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
             },
             parent: None,
             member_of: None,
+            holders: Vec::new(),
         });
     }
     // Containers: closed cuts and tab groups.
@@ -261,8 +277,8 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
             add(members, &g.contour, &mut nodes);
         }
     }
-    // Containment: the smallest container around each node's probe point
-    // (for a member, around its container's, larger than it).
+    // Containment: the smallest container around any of each node's probe
+    // points (for a member, around its container's, larger than it).
     type Bx = GeomWithData<rstar::primitives::Rectangle<[f64; 2]>, usize>;
     let boxes: Vec<Bx> = conts
         .iter()
@@ -278,25 +294,55 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
         })
         .collect();
     let ctree = RTree::bulk_load(boxes);
-    let smallest_around = |p: Point, own: Option<usize>| -> Option<usize> {
+    // Every container strictly around any of `pts` (for a container `own`,
+    // larger than it), sorted.
+    let holders_of = |pts: &[Point], own: Option<usize>| -> Vec<usize> {
+        let conts = &conts;
+        let ctree = &ctree;
         let own_area = own.map(|o| (conts[o].area, o));
-        ctree
-            .locate_all_at_point(arr(p))
-            .map(|b| b.data)
+        let mut out: Vec<usize> = pts
+            .iter()
+            .flat_map(|&p| {
+                ctree
+                    .locate_all_at_point(arr(p))
+                    .map(|b| b.data)
+                    .filter(move |&k| conts[k].path.contains(p))
+            })
             .filter(|&k| Some(k) != own)
             .filter(|&k| own_area.is_none_or(|(a, o)| (conts[k].area, k) > (a, o)))
-            .filter(|&k| conts[k].path.contains(p))
+            .collect();
+        out.sort_unstable();
+        out.dedup();
+        out
+    };
+    let smallest = |hs: &[usize]| -> Option<usize> {
+        hs.iter()
+            .copied()
             .min_by(|&a, &b| conts[a].area.total_cmp(&conts[b].area).then(a.cmp(&b)))
     };
     for (k, &i) in made.iter().enumerate() {
-        let own = nodes[k].member_of;
-        if own.is_none() {
-            nodes[k].parent = smallest_around(probe(&items[i].path), None);
+        if nodes[k].member_of.is_none() {
+            let hs = holders_of(&probes(&items[i].path), None);
+            nodes[k].parent = smallest(&hs);
+            nodes[k].holders = hs;
         }
     }
-    let cont_parents: Vec<Option<usize>> = (0..conts.len())
-        .map(|k| smallest_around(probe(&items[made[conts[k].members[0]]].path), Some(k)))
+    let cont_holders: Vec<Vec<usize>> = (0..conts.len())
+        .map(|k| {
+            let pts: Vec<Point> = conts[k]
+                .members
+                .iter()
+                .flat_map(|&m| probes(&items[made[m]].path))
+                .collect();
+            holders_of(&pts, Some(k))
+        })
         .collect();
+    let cont_parents: Vec<Option<usize>> = cont_holders.iter().map(|hs| smallest(hs)).collect();
+    for (k, hs) in cont_holders.iter().enumerate() {
+        for &m in &conts[k].members {
+            nodes[m].holders.clone_from(hs);
+        }
+    }
     for (c, p) in conts.iter_mut().zip(cont_parents) {
         c.parent = p;
     }

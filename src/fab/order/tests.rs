@@ -64,3 +64,40 @@ fn the_bound_is_the_spanning_tree_of_points_in_a_row() {
     );
     assert!((o.travel_mm - 33.0).abs() < 1e-9, "{}", o.travel_mm);
 }
+
+#[test]
+fn a_dash_across_a_notch_of_its_outline_still_runs_before_it() {
+    // A square with a slot from the top edge down to y = 4; a dash across
+    // the slot has its midpoint in the slot (outside the film) and both
+    // ends on the film. One probe point would leave the dash outside the
+    // outline and free to run after it; its ends put it under the outline,
+    // whichever vertex the contour starts at.
+    let corners = [
+        Point::new(0.0, 0.0),
+        Point::new(10.0, 0.0),
+        Point::new(10.0, 10.0),
+        Point::new(5.5, 10.0),
+        Point::new(5.5, 4.0),
+        Point::new(4.5, 4.0),
+        Point::new(4.5, 10.0),
+        Point::new(0.0, 10.0),
+    ];
+    for r in 0..corners.len() {
+        let mut pts = corners.to_vec();
+        pts.rotate_left(r);
+        let mut dash = item(
+            FabPath::line(Point::new(3.0, 5.0), Point::new(7.0, 5.0)),
+            Layer::FoldValley,
+        );
+        dash.what = crate::fab::What::Perforation;
+        let items = vec![
+            item(FabPath::closed(Contour::polygon(&pts)), Layer::CutOuter),
+            dash,
+        ];
+        // The start is an outline vertex: a tour that took the dash for
+        // a free path would cut the outline first.
+        let o = order(items, &[], Point::new(0.0, 0.0), false);
+        assert_eq!(o.precedence_violations, 0);
+        assert_eq!(o.items[0].what, crate::fab::What::Perforation, "start {r}");
+    }
+}
