@@ -37,8 +37,12 @@ fn bench(c: &mut Criterion) {
         .unwrap()
         .sheet;
     let laser = Profile::built_in("laser").unwrap();
-    // 50 oscillators placed by the panel command's packer on 1000 x 1000.
-    let panel = place(std::slice::from_ref(&sheet), 50, (1000.0, 1000.0), 3.0).unwrap();
+    // 50 oscillators placed by the panel command's default (shape) nesting
+    // on one 1000 x 1000 sheet.
+    let panel =
+        cutfold::panel::place_shapes(std::slice::from_ref(&sheet), 50, (1000.0, 1000.0), 3.0)
+            .unwrap();
+    assert_eq!(panel.stocks.len(), 1);
     let refs: Vec<&Sheet> = panel.stocks[0].sheets.iter().collect();
     let plan = plan_many(&refs, &laser).unwrap();
     let s = &plan.stats;
@@ -55,16 +59,26 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.warm_up_time(Duration::from_millis(500));
     g.measurement_time(Duration::from_secs(3));
+    // Best of three wall-clock plans per size, and the growth exponent
+    // between 50 and 500 (the cores are shared: the best is the least noisy).
+    let mut best_s: Vec<(usize, f64)> = Vec::new();
     for n in [50usize, 100, 200, 500] {
         let copies = grid(&sheet, n);
         let refs: Vec<&Sheet> = copies.iter().collect();
-        let t = Instant::now();
-        let plan = plan_many(&refs, &laser).unwrap();
+        let mut secs = f64::INFINITY;
+        let mut plan = None;
+        for _ in 0..3 {
+            let t = Instant::now();
+            plan = Some(plan_many(&refs, &laser).unwrap());
+            secs = secs.min(t.elapsed().as_secs_f64());
+        }
+        let plan = plan.expect("planned");
+        best_s.push((n, secs));
         let s = &plan.stats;
         eprintln!(
-            "{n} oscillators (grid), laser: {} paths in {:.3} s, travel {:.0} mm, {:.2} x the lower bound {:.0} mm, {} violations",
+            "{n} oscillators (grid), laser: {} paths in {:.3} s (best of 3), travel {:.0} mm, {:.2} x the lower bound {:.0} mm, {} violations",
             plan.items.len(),
-            t.elapsed().as_secs_f64(),
+            secs,
             s.travel_length_mm,
             s.travel_length_mm / s.travel_lower_bound_mm,
             s.travel_lower_bound_mm,
@@ -84,6 +98,12 @@ fn bench(c: &mut Criterion) {
         );
     }
     g.finish();
+    let (n0, t0) = best_s[0];
+    let (n1, t1) = best_s[best_s.len() - 1];
+    eprintln!(
+        "plan growth exponent {n0} to {n1} copies: {:.2}",
+        (t1 / t0).ln() / (n1 as f64 / n0 as f64).ln()
+    );
     let mut g = c.benchmark_group("panel");
     g.sample_size(10);
     g.warm_up_time(Duration::from_millis(500));

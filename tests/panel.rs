@@ -10,7 +10,7 @@ use cutfold::panel::{render, Nest, PanelFormat, PanelOptions};
 use std::process::Command;
 
 /// Most travel of the 50-copy panel over its lower bound.
-const TRAVEL_OVER_BOUND: f64 = 2.8;
+const TRAVEL_OVER_BOUND: f64 = 2.5;
 
 /// One figure of a job's statistics.
 type Field = fn(&cutfold::fab::JobStats) -> f64;

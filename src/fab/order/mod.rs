@@ -28,6 +28,17 @@
 //! vertex; open paths may run either way. Paths are oriented once, at the
 //! end: the search works on vertex indices, not copies.
 //!
+//! **Across parts.** A second tour is built over every path at once:
+//! nearest neighbour where a path is a candidate once everything that must
+//! run before it has run, with an extra cost for moving on to another part
+//! (a few values tried, `SWITCH_MM`); then Or-opt and 2-opt over the
+//! joined tour that check the precedence pairs a move carries across each
+//! other (`global`). The shorter of the two tours is kept.
+//!
+//! **Containment.** An item is under a closed cut contour when any of its
+//! probe points (its first segment's midpoint and every vertex) lies
+//! inside: one point can sit exactly on the contour's edge.
+//!
 //! **Lower bound.** Any order's travel is at least the weight of a minimum
 //! spanning tree over the items and the start point, with the distance
 //! between two items the shortest move between their entry points. That
@@ -73,6 +84,9 @@ const NEIGHBOURS: usize = 8;
 const OR_RUN: usize = 8;
 /// Improvement rounds per level at most.
 const ROUNDS: usize = 4;
+/// Extra cost, mm, of moving on to another part in the joined nearest
+/// neighbour; each is tried and the shortest tour kept.
+const SWITCH_MM: [f64; 4] = [0.0, 15.0, 30.0, 100.0];
 /// Smallest accepted gain, mm.
 const GAIN_MM: f64 = 1e-9;
 
@@ -152,6 +166,7 @@ impl End<'_> {
 }
 
 mod bound;
+mod global;
 mod local_search;
 mod precedence;
 #[cfg(test)]
@@ -369,6 +384,7 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
         nodes: &nodes,
         conts: &conts,
     };
+    let prec = global::Prec::new(&nodes, &conts);
     let run = |search: bool| -> (Vec<(usize, usize)>, f64) {
         let mut out = Vec::with_capacity(nodes.len());
         let mut head = start;
@@ -411,11 +427,50 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
     };
     let (greedy, greedy_mm) = run(false);
     let (best, travel_mm) = run(true);
-    let (chosen, travel_mm) = if travel_mm <= greedy_mm {
+    let (mut chosen, mut travel_mm) = if travel_mm <= greedy_mm {
         (best, travel_mm)
     } else {
         (greedy, greedy_mm)
     };
+    // A second construction: nearest neighbour over every path at once
+    // under the precedence, then the same moves over the joined tour;
+    // the shorter tour is kept.
+    // Each switch cost on its own core; the first shortest is kept, so the
+    // result does not depend on the threads.
+    let joined: Vec<(f64, Vec<Unit>)> = {
+        use rayon::prelude::*;
+        SWITCH_MM
+            .par_iter()
+            .map(|&switch_mm| {
+                let free = End { via: &[], to: None };
+                let mut done = vec![false; nodes.len()];
+                let mut head = start;
+                let phases: &[u8] = if marks_first { &[0, 1] } else { &[1] };
+                let mut seq: Vec<Unit> = Vec::new();
+                for &ph in phases {
+                    // Each phase from where the one before ended.
+                    let h = head;
+                    let mut p = planner.nearest_joined(ph, &mut head, &prec, &mut done, switch_mm);
+                    planner.improve_joined(&mut p, h, &prec);
+                    head = p.last().map_or(h, |u| planner.exit(u));
+                    seq.extend(p);
+                }
+                (planner.travel(&seq, start, &free), seq)
+            })
+            .collect()
+    };
+    for (t, seq) in joined {
+        if t < travel_mm - GAIN_MM {
+            travel_mm = t;
+            chosen = seq
+                .iter()
+                .map(|u| match *u {
+                    Unit::Node { node, e } => (node, e),
+                    Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
+                })
+                .collect();
+        }
+    }
     let precedence_violations = precedence::violations(&nodes, &conts, &chosen);
     let lower_bound_mm = bound::lower_bound(&nodes, start);
     // Orient the paths once, in the chosen order.

@@ -285,10 +285,10 @@ impl Planner<'_> {
     }
 }
 
-fn pack(i: usize, k: usize) -> usize {
+pub(super) fn pack(i: usize, k: usize) -> usize {
     (i << 20) | k
 }
 
-fn unpack(v: usize) -> (usize, usize) {
+pub(super) fn unpack(v: usize) -> (usize, usize) {
     (v >> 20, v & ((1 << 20) - 1))
 }

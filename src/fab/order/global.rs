@@ -1,0 +1,370 @@
+//! Local search over the whole joined tour, across parts, keeping the
+//! precedence.
+//!
+//! The level-by-level tour keeps each part's work together: its contents,
+//! then its outline. That is one valid scheme, not the only one: the head
+//! may cut the contents of the next part before the outline of this one,
+//! as long as every item still runs before every outline that holds it.
+//! This pass runs Or-opt (runs of up to [`OR_RUN`] paths, either way) and
+//! 2-opt moves (reversals of up to [`MAX_REVERSAL`] paths) drawn from
+//! neighbour lists over the joined tour, and takes a move only when it
+//! shortens the travel and breaks no precedence pair. A pair is checked by
+//! positions: an item's outlines are the members of every container that
+//! holds it, and a move can only break pairs it carries across each other.
+
+use super::tour::Planner;
+use super::{arr, Container, End, Node, Pt, Unit, GAIN_MM, OR_RUN};
+
+/// Neighbours per path in the search over the joined tour.
+const NEIGHBOURS: usize = 8;
+use kurbo::Point;
+use rstar::RTree;
+
+/// Longest reversal a 2-opt move makes: a reversal costs its length, and
+/// longer ones almost never keep the precedence on a panel.
+const MAX_REVERSAL: usize = 64;
+/// Improvement rounds over the joined tour at most.
+const GLOBAL_ROUNDS: usize = 3;
+
+/// The precedence pairs of the tour's nodes.
+pub(super) struct Prec {
+    /// `later[k]`: nodes that must run after node `k` (the members of every
+    /// container that holds it, up the tree).
+    later: Vec<Vec<usize>>,
+    /// `earlier[k]`: nodes that must run before node `k` (for a container
+    /// member, everything it holds).
+    earlier: Vec<Vec<usize>>,
+    /// `root[k]`: the outermost container above node `k` (its part), or
+    /// `usize::MAX` for a path outside every outline.
+    pub(super) root: Vec<usize>,
+}
+
+impl Prec {
+    /// The pairs of `nodes` under `conts`.
+    pub(super) fn new(nodes: &[Node], conts: &[Container]) -> Prec {
+        let mut later: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+        let mut earlier: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+        let mut root = vec![usize::MAX; nodes.len()];
+        for (k, n) in nodes.iter().enumerate() {
+            let mut cs: Vec<usize> = n.holders.clone();
+            let mut up = n.parent.or(n.member_of);
+            while let Some(c) = up {
+                cs.push(c);
+                root[k] = c;
+                up = conts[c].parent;
+            }
+            if let Some(c) = n.member_of {
+                cs.retain(|&x| x != c);
+            }
+            cs.sort_unstable();
+            cs.dedup();
+            for c in cs {
+                for &m in &conts[c].members {
+                    if m != k {
+                        later[k].push(m);
+                        earlier[m].push(k);
+                    }
+                }
+            }
+        }
+        Prec {
+            later,
+            earlier,
+            root,
+        }
+    }
+}
+
+impl Planner<'_> {
+    /// Or-opt and 2-opt over `seq` (nodes only, from `head` to a free end)
+    /// keeping the precedence of `prec`; returns whether anything moved.
+    pub(super) fn improve_joined(&self, seq: &mut [Unit], head: Point, prec: &Prec) -> bool {
+        let n = seq.len();
+        if n < 3 {
+            return false;
+        }
+        let end = End { via: &[], to: None };
+        let node = |u: &Unit| match *u {
+            Unit::Node { node, .. } => node,
+            Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
+        };
+        // A closed path stands where it is entered (an outline's first
+        // vertex may be a part's length away), an open one at its middle.
+        let reps: Vec<Pt> = seq
+            .iter()
+            .map(|u| {
+                let k = node(u);
+                let p = if self.nodes[k].closed {
+                    self.entry(u)
+                } else {
+                    self.rep(u)
+                };
+                Pt::new(arr(p), k)
+            })
+            .collect();
+        let tree = RTree::bulk_load(reps.clone());
+        let k = NEIGHBOURS.min(n - 1);
+        // Neighbour lists by node.
+        let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
+        for r in &reps {
+            nbrs[r.data] = tree
+                .nearest_neighbor_iter(*r.geom())
+                .filter(|q| q.data != r.data)
+                .take(k)
+                .map(|q| q.data)
+                .collect();
+        }
+        let mut pos: Vec<usize> = vec![usize::MAX; self.nodes.len()];
+        for (p, u) in seq.iter().enumerate() {
+            pos[node(u)] = p;
+        }
+        let mut any = false;
+        for _ in 0..GLOBAL_ROUNDS {
+            let mut improved = false;
+            // 2-opt: reverse seq[i..=j] (j == i flips one open path).
+            for i in 0..n {
+                let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+                let ei = self.entry(&seq[i]);
+                let mut cands: Vec<usize> = nbrs[node(&seq[i])]
+                    .iter()
+                    .map(|&v| pos[v])
+                    .filter(|&p| p > 0)
+                    .map(|p| p - 1)
+                    .collect();
+                if i > 0 {
+                    cands.extend(nbrs[node(&seq[i - 1])].iter().map(|&v| pos[v]));
+                }
+                for j in cands {
+                    if j <= i || j - i >= MAX_REVERSAL {
+                        continue;
+                    }
+                    let xj = self.exit(&seq[j]);
+                    let old = x.distance(ei) + self.succ(seq, j, xj, &end);
+                    let new = x.distance(xj) + self.succ(seq, j, ei, &end);
+                    if new < old - GAIN_MM && self.may_reverse(seq, &pos, i, j, prec, &node) {
+                        seq[i..=j].reverse();
+                        for p in i..=j {
+                            self.flip(&mut seq[p]);
+                            pos[node(&seq[p])] = p;
+                        }
+                        improved = true;
+                        break;
+                    }
+                }
+            }
+            // Or-opt: move a run of paths next to a neighbour, either way.
+            for len in 1..=OR_RUN.min(n - 1) {
+                let mut i = 0;
+                while i + len <= n {
+                    if self.or_move_joined(seq, &mut pos, &nbrs, i, len, head, prec, &node) {
+                        improved = true;
+                    } else {
+                        i += 1;
+                    }
+                }
+            }
+            if self.repick(seq, head, &end) {
+                improved = true;
+            }
+            any |= improved;
+            if !improved {
+                break;
+            }
+        }
+        any
+    }
+
+    /// Whether reversing seq[i..=j] keeps every pair: no two paths of the
+    /// span are a pair.
+    fn may_reverse(
+        &self,
+        seq: &[Unit],
+        pos: &[usize],
+        i: usize,
+        j: usize,
+        prec: &Prec,
+        node: &dyn Fn(&Unit) -> usize,
+    ) -> bool {
+        seq[i..=j].iter().all(|u| {
+            prec.later[node(u)]
+                .iter()
+                .all(|&m| pos[m] < i || pos[m] > j)
+        })
+    }
+
+    /// Tries to move seq[i..i+len] next to a neighbour, keeping the
+    /// precedence; returns whether it moved.
+    #[allow(clippy::too_many_arguments)]
+    fn or_move_joined(
+        &self,
+        seq: &mut [Unit],
+        pos: &mut [usize],
+        nbrs: &[Vec<usize>],
+        i: usize,
+        len: usize,
+        head: Point,
+        prec: &Prec,
+        node: &dyn Fn(&Unit) -> usize,
+    ) -> bool {
+        let end = End { via: &[], to: None };
+        let last = i + len - 1;
+        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+        let (ei, xl) = (self.entry(&seq[i]), self.exit(&seq[last]));
+        let gain = x.distance(ei) + self.succ(seq, last, xl, &end) - self.succ(seq, last, x, &end);
+        if gain <= GAIN_MM {
+            return false;
+        }
+        // A reversed run must hold no pair inside it.
+        let rev_ok = self.may_reverse(seq, pos, i, last, prec, node);
+        let mut best: Option<(f64, usize, bool)> = None;
+        for &v in nbrs[node(&seq[i])]
+            .iter()
+            .chain(nbrs[node(&seq[last])].iter())
+        {
+            let p = pos[v];
+            for q in [p, p + 1] {
+                if q >= i && q <= last + 1 {
+                    continue;
+                }
+                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
+                let to_b = |from: Point| match seq.get(q) {
+                    Some(u) => from.distance(self.entry(u)),
+                    None => end.cost(from),
+                };
+                let base = to_b(a);
+                let fwd = a.distance(ei) + to_b(xl) - base;
+                let rev = a.distance(xl) + to_b(ei) - base;
+                for (cost, r) in [(fwd, false), (rev, true)] {
+                    if (!r || rev_ok)
+                        && gain - cost > GAIN_MM
+                        && best.is_none_or(|(c, _, _)| cost < c)
+                        && self.may_move(seq, pos, i, last, q, prec, node)
+                    {
+                        best = Some((cost, q, r));
+                    }
+                }
+            }
+        }
+        let Some((_, q, rev)) = best else {
+            return false;
+        };
+        // Rotate the run into place within the slice.
+        if q > last {
+            seq[i..q].rotate_left(len);
+        } else {
+            seq[q..=last].rotate_right(len);
+        }
+        let at = if q > last { q - len } else { q };
+        if rev {
+            seq[at..at + len].reverse();
+            for u in &mut seq[at..at + len] {
+                self.flip(u);
+            }
+        }
+        let (lo, hi) = (i.min(at), (last + 1).max(at + len));
+        for (p, u) in seq.iter().enumerate().take(hi).skip(lo) {
+            pos[node(u)] = p;
+        }
+        true
+    }
+
+    /// Whether moving the run seq[i..=last] to before position `q` keeps
+    /// every pair it carries across the paths in between.
+    #[allow(clippy::too_many_arguments)]
+    fn may_move(
+        &self,
+        seq: &[Unit],
+        pos: &[usize],
+        i: usize,
+        last: usize,
+        q: usize,
+        prec: &Prec,
+        node: &dyn Fn(&Unit) -> usize,
+    ) -> bool {
+        seq[i..=last].iter().all(|u| {
+            let k = node(u);
+            if q > last {
+                // Forward past seq[last+1..q]: nothing it must precede there.
+                prec.later[k].iter().all(|&m| pos[m] >= q || pos[m] < i)
+            } else {
+                // Back past seq[q..i]: nothing it must follow there.
+                prec.earlier[k].iter().all(|&m| pos[m] < q || pos[m] > last)
+            }
+        })
+    }
+}
+
+impl Planner<'_> {
+    /// Nearest neighbour over every path of one phase at once, from `head`:
+    /// a path becomes a candidate once everything that must run before it
+    /// has run (an outline once its contents are cut), so the tour may
+    /// finish a part's outline after starting on the next part's contents.
+    pub(super) fn nearest_joined(
+        &self,
+        phase: u8,
+        head: &mut Point,
+        prec: &Prec,
+        done: &mut [bool],
+        switch_mm: f64,
+    ) -> Vec<Unit> {
+        let mine = |k: usize| self.nodes[k].phase == phase;
+        let mut waiting: Vec<usize> = (0..self.nodes.len())
+            .map(|k| prec.earlier[k].iter().filter(|&&m| !done[m]).count())
+            .collect();
+        let pts_of = |k: usize| -> Vec<Pt> {
+            self.nodes[k]
+                .pts
+                .iter()
+                .enumerate()
+                .map(|(e, p)| Pt::new(arr(*p), super::tour::pack(k, e)))
+                .collect()
+        };
+        let mut tree = RTree::bulk_load(
+            (0..self.nodes.len())
+                .filter(|&k| mine(k) && !done[k] && waiting[k] == 0)
+                .flat_map(pts_of)
+                .collect(),
+        );
+        let mut out = Vec::new();
+        let mut cur: Option<usize> = None;
+        loop {
+            // Nearest by distance, plus `switch_mm` for a path of another
+            // part than the last one's: finish a part when it is cheap.
+            let mut best: Option<(f64, usize)> = None;
+            for q in tree.nearest_neighbor_iter(arr(*head)) {
+                let d = head.distance(Point::new(q.geom()[0], q.geom()[1]));
+                if best.is_some_and(|(c, _)| d >= c) {
+                    break;
+                }
+                let (k, _) = super::tour::unpack(q.data);
+                let c = if cur.is_some() && cur != Some(prec.root[k]) {
+                    d + switch_mm
+                } else {
+                    d
+                };
+                if best.is_none_or(|(b, _)| c < b) {
+                    best = Some((c, q.data));
+                }
+            }
+            let Some((_, data)) = best else { break };
+            let (k, e) = super::tour::unpack(data);
+            cur = Some(prec.root[k]);
+            for p in pts_of(k) {
+                tree.remove(&p);
+            }
+            done[k] = true;
+            let u = Unit::Node { node: k, e };
+            *head = self.exit(&u);
+            out.push(u);
+            for &m in &prec.later[k] {
+                waiting[m] -= 1;
+                if waiting[m] == 0 && mine(m) && !done[m] {
+                    for p in pts_of(m) {
+                        tree.insert(p);
+                    }
+                }
+            }
+        }
+        out
+    }
+}
