@@ -252,7 +252,7 @@ fn shapes_nest_ten_oscillators_with_the_clearance_kept() {
 /// Not met by the boxed frame (186 x 130 mm): bottom-left fill puts three
 /// on a sheet, so ten take four sheets and twenty seven (bounds 2 and 3).
 #[test]
-#[ignore = "issue 13 target not met with the boxed frame: 10 copies take 4 sheets (bound 2), 20 take 7 (bound 3); run with --ignored"]
+#[ignore = "nesting target not yet met with the boxed frame: 10 copies take 4 sheets (bound 2), 20 take 7 (bound 3); run with --ignored"]
 fn shapes_nest_within_one_sheet_of_the_area_bound() {
     let b = common::reference(&[]);
     for (copies, most) in [(10, 2), (20, usize::MAX)] {

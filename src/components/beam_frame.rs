@@ -119,6 +119,7 @@ impl Default for BeamFrame {
 
 impl BeamFrame {
     /// Height of the beam centre above the base once folded, mm.
+    #[must_use]
     pub fn centre_height_mm(&self) -> f64 {
         self.beam_gap_mm + self.beam_width_mm / 2.0
     }
@@ -197,6 +198,7 @@ impl BeamFrame {
     /// beam centre in the rest state that pulls it taut (the arch bowed
     /// away from that contact by the rise), so the actuator is tied
     /// without preload.
+    #[must_use]
     pub fn base_extent_mm(&self, ctx: &Context) -> (f64, f64) {
         let h = ctx.rest_rise_mm;
         let right = ctx.actuator_length_mm[0] - h;
@@ -219,6 +221,7 @@ impl BeamFrame {
 
     /// The frame as the mechanics check sees it. `base_width_mm` is the
     /// base's extent across the beam axis.
+    #[must_use]
     pub fn frame_structure(&self, base_width_mm: f64) -> crate::mechanics::FrameStructure {
         let d = self.box_depth();
         crate::mechanics::FrameStructure {

@@ -89,6 +89,7 @@ impl Default for BiasedContact {
 
 impl BiasedContact {
     /// The side the box is laid out from, defaults applied.
+    #[must_use]
     pub fn side(&self) -> BoxSide {
         self.box_side.unwrap_or(if self.switch == 1 {
             BoxSide::Right
@@ -98,6 +99,7 @@ impl BiasedContact {
     }
 
     /// The post as the mechanics check sees it.
+    #[must_use]
     pub fn post_structure(&self) -> crate::mechanics::PostStructure {
         crate::mechanics::PostStructure {
             width_mm: self.post_width_mm,

@@ -141,6 +141,7 @@ impl Server {
 
     /// Serves on a background thread (for tests and design scripts);
     /// returns the page's address. The server runs until the process ends.
+    #[must_use]
     pub fn spawn(self) -> String {
         let url = self.url();
         std::thread::spawn(move || {
