@@ -71,6 +71,8 @@ pub struct Part {
     pub sites: Vec<(String, usize, Point)>,
     /// Roles of faces the build must find: (face index, role).
     pub roles: Vec<(usize, FaceRole)>,
+    /// Copper pads and routes (face indices within the part).
+    pub conductors: crate::sheet::conductor::Conductors,
 }
 
 impl Part {
@@ -153,6 +155,7 @@ impl Part {
                 .iter()
                 .map(|(n, f, p)| (n.clone(), *f, t(*p)))
                 .collect(),
+            conductors: self.conductors.moved(&t),
         }
     }
 }
@@ -451,6 +454,9 @@ impl Assembly {
                     contour: c.clone(),
                 });
             }
+            sheet
+                .conductors
+                .extend(p.part.conductors.placed(&p.name, p.first_face));
             for (text, centre, h) in &p.part.labels {
                 let w = text.chars().count() as f64 * h * 0.6;
                 sheet.labels.push(Label {

@@ -39,6 +39,19 @@ pub enum Rule {
     HoleOutsideFace,
     /// A hole too small for the kerf, or a contour the kerf cannot offset.
     Kerf,
+    /// Contact pads that do not meet, face-to-face, when their switch is
+    /// closed.
+    PadsMeet,
+    /// Contact pads that meet over less than the profile's minimum area.
+    PadOverlap,
+    /// Two nets joined where they must not be (a route across another
+    /// net's pad, a conductor at a pass hole, V+ to GND).
+    Short,
+    /// A pad or route joined to nothing, or a net no terminal reaches.
+    Floating,
+    /// A switch whose closing does not carry the supply through its
+    /// actuator and back.
+    Supply,
     /// A feature narrower than the profile's minimum.
     NarrowFeature,
     /// A cut contour that does not close.
@@ -68,6 +81,11 @@ impl Rule {
             Rule::FoldEnd => "fold-end",
             Rule::HoleOutsideFace => "hole-outside-face",
             Rule::Kerf => "kerf",
+            Rule::PadsMeet => "pads-meet",
+            Rule::PadOverlap => "pad-overlap",
+            Rule::Short => "short",
+            Rule::Floating => "floating",
+            Rule::Supply => "supply",
             Rule::NarrowFeature => "narrow-feature",
             Rule::OpenContour => "open-contour",
             Rule::Overlap => "overlap",

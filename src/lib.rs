@@ -28,6 +28,7 @@
 
 pub mod assembly;
 pub mod build;
+pub mod circuit;
 pub mod collide;
 pub mod components;
 pub mod compose;

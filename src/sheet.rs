@@ -7,6 +7,8 @@
 //! boundary is chained from the unshared edges, so no segment is ever cut
 //! twice.
 
+pub mod conductor;
+
 use crate::geom::{point_key, Contour, Segment};
 use kurbo::Point;
 use std::collections::BTreeMap;
@@ -23,20 +25,24 @@ pub enum Layer {
     FoldMountain,
     /// Valley folds (fold angle > 0).
     FoldValley,
-    /// Marks the user must see on the part: pads, glue zones, labels.
+    /// Marks the user must see on the part: glue zones, labels.
     Engrave,
+    /// Where copper tape and conductive yarn go: pads and routes. Never
+    /// cut; the profile engraves it, draws it with a pen or leaves it out.
+    Conductor,
     /// Information only, never cut.
     Annotate,
 }
 
 impl Layer {
     /// All layers in document order.
-    pub const ALL: [Layer; 6] = [
+    pub const ALL: [Layer; 7] = [
         Layer::CutInner,
         Layer::CutOuter,
         Layer::FoldMountain,
         Layer::FoldValley,
         Layer::Engrave,
+        Layer::Conductor,
         Layer::Annotate,
     ];
 
@@ -49,6 +55,7 @@ impl Layer {
             Layer::FoldMountain => "FOLD_MOUNTAIN",
             Layer::FoldValley => "FOLD_VALLEY",
             Layer::Engrave => "ENGRAVE",
+            Layer::Conductor => "CONDUCTOR",
             Layer::Annotate => "ANNOTATE",
         }
     }
@@ -62,6 +69,7 @@ impl Layer {
             Layer::FoldValley => "#0000FF",
             Layer::FoldMountain => "#00FF00",
             Layer::Engrave => "#000000",
+            Layer::Conductor => "#FF8000",
             Layer::Annotate => "#FFFF00",
         }
     }
@@ -75,6 +83,7 @@ impl Layer {
             Layer::FoldValley => 5,
             Layer::FoldMountain => 3,
             Layer::Engrave => 7,
+            Layer::Conductor => 30,
             Layer::Annotate => 2,
         }
     }
@@ -223,6 +232,8 @@ pub struct Sheet {
     pub labels: Vec<Label>,
     /// Named points.
     pub sites: Vec<Site>,
+    /// Copper pads, routes and the loads between them.
+    pub conductors: conductor::Conductors,
 }
 
 /// Where an edge of a face stands in the net.
@@ -390,6 +401,7 @@ impl Sheet {
         for x in &mut s.sites {
             x.at = tp(x.at);
         }
+        s.conductors = s.conductors.moved(&tp);
         s
     }
 

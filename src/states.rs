@@ -74,6 +74,9 @@ pub struct StableState {
     /// Signed offset of the beam centre from the span line along the beam
     /// plane's normal, mm.
     pub beam_offset_mm: f64,
+    /// Rigid transforms of the faces in this state (flaps open or closed;
+    /// the beam strip as the folded net holds it straight).
+    pub folded: Folded,
 }
 
 /// A contact flap: fold index, switch number, bias.
@@ -266,6 +269,7 @@ pub fn stable_states(
             actuators,
             beam_centre: centre,
             beam_offset_mm: side * beam.rise_mm,
+            folded: f,
         });
     }
     out

@@ -53,7 +53,7 @@ fn every_template_builds_clean_and_reads_back() {
 }
 
 #[test]
-fn led_panel_has_49_sites_split_as_the_pattern_says() {
+fn led_panel_has_49_sites_split_as_the_poses_say() {
     let b = common::template(&tpl("led-flasher"), &[]);
     assert_eq!(b.folded_report.led_sites, 49);
     let pattern = cutfold::components::led_panel::LedPanel::default();
@@ -72,7 +72,10 @@ fn led_panel_has_49_sites_split_as_the_pattern_says() {
     // Another figure is data.
     let b = common::template(
         &tpl("led-flasher"),
-        &["parts.panel.pattern=[\"1.2\", \"2.1\"]"],
+        &[
+            "parts.panel.pose_1=[\"o.\", \".o\"]",
+            "parts.panel.pose_2=[\"oo\"]",
+        ],
     );
     assert_eq!(b.folded_report.led_arrays, [2, 2]);
 }
@@ -80,10 +83,10 @@ fn led_panel_has_49_sites_split_as_the_pattern_says() {
 #[test]
 fn bad_led_pattern_names_the_row() {
     let src = cutfold::input::Source::from_file(&tpl("led-flasher")).unwrap();
-    let d = cutfold::input::load(&src, &["parts.panel.pattern=[\"1x2\"]".into()]).unwrap();
+    let d = cutfold::input::load(&src, &["parts.panel.pose_2=[\"oxo\"]".into()]).unwrap();
     let e = cutfold::build::build(&d).unwrap_err().to_string();
     assert!(
-        e.contains("parts.panel.pattern[0]") && e.contains("'x'"),
+        e.contains("parts.panel.pose_2[0]") && e.contains("'x'"),
         "{e}"
     );
 }

@@ -462,7 +462,13 @@ fn r12_dxf_reads_back() {
             .entities()
             .filter(|e| matches!(e.specific, E::Polyline(_)))
             .count();
-        let closed = plan.items.iter().filter(|i| i.path.closed).count();
+        // Closed contours and the open routes of the CONDUCTOR layer that
+        // bend (a straight one is a LINE).
+        let closed = plan
+            .items
+            .iter()
+            .filter(|i| !i.path.is_straight_line())
+            .count();
         assert_eq!(polylines, closed, "{t}");
     }
 }

@@ -207,11 +207,12 @@ fn markdown_structure(md: &str) -> (usize, usize, usize, String) {
 fn build_sheet_renders_hostile_text_as_text() {
     let (h0, html0, links0, _) =
         markdown_structure(&export::buildsheet::to_string(&with_text("x", "x")));
-    assert_eq!((html0, links0), (0, 0));
+    // One link of its own: the wiring picture.
+    assert_eq!((html0, links0), (0, 1));
     let b = with_text(MARKUP, MARKUP);
     let md = export::buildsheet::to_string(&b);
     let (h, html, links, text) = markdown_structure(&md);
-    assert_eq!((h, html, links), (h0, 0, 0), "{md}");
+    assert_eq!((h, html, links), (h0, 0, links0), "{md}");
     // The words are all there, as text.
     for w in [
         "# Owned",

@@ -32,6 +32,7 @@ const LAYERS: &[&str] = &[
     "states",
     "assembly",
     "collide",
+    "circuit",
     "build",
     "fab",
     "export",

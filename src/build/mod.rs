@@ -10,6 +10,7 @@
 //! ```
 
 mod clamp;
+mod wire;
 
 use crate::components::{self, ActuatorTie, AnyComponent, BeamRole, Context, Structure};
 use crate::compose::{Assembly, Part};
@@ -98,6 +99,11 @@ pub struct Built {
     /// Every oscillator of a design made of several (the first is the one
     /// `inputs` and `prediction` describe); empty for a single one.
     pub oscillators: Vec<Oscillator>,
+    /// The netlist in both stable states.
+    pub circuit: crate::circuit::Circuit,
+    /// The circuit's design-rule findings (pads that must meet, shorts,
+    /// floating copper, the supply path of each switch).
+    pub circuit_findings: Vec<crate::finding::Finding>,
 }
 
 /// A composition error tied to the key that caused it, so the user is
@@ -301,6 +307,13 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         BuildError::FoldNotOnEdge { ref part, .. } => at_key(format!("parts.{part}"), e),
         e => e,
     })?;
+    wire::scope_nets(&mut sheet, |part| {
+        if beams.len() > 1 {
+            design.prefix_of(&beam_of(part).0).to_string()
+        } else {
+            String::new()
+        }
+    });
     let folded = Folded::fold(&sheet);
 
     // The folded net holds each beam straight; once clamped and buckled its
@@ -478,6 +491,10 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         });
     }
     let first = oscillators[0].clone();
+    for (o, (_, beam)) in oscillators.iter().zip(&beams) {
+        wire::supply_and_actuators(&mut sheet, o, beam, &spans, beams.len() > 1);
+    }
+    wire::extra_copper(&mut sheet, &design.circuit);
     annotate(&mut sheet, design, &oscillators);
     let mut assembly = crate::assembly::check(&sheet, &folded, &resolved);
     let span_names: Vec<(String, String)> = first
@@ -492,6 +509,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         &states,
         design.material.thickness_mm,
     ));
+    crate::circuit::resolve_sides(&mut sheet, &states);
+    let (circuit, circuit_findings) = crate::circuit::analyse(&sheet, &states);
     let mut folded_report = first.folded_report;
     folded_report.led_sites = led[0] + led[1];
     folded_report.led_arrays = led;
@@ -513,6 +532,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         } else {
             Vec::new()
         },
+        circuit,
+        circuit_findings,
     })
 }
 

@@ -55,6 +55,23 @@ pub struct BiasedContact {
     /// switch 1 and `left` for switch 2, so both boxes lie on the same
     /// side of the sheet and the two contacts mirror each other.
     pub box_side: Option<BoxSide>,
+    /// Side of the film the contact's copper goes on: `auto` (the side on
+    /// which the two pads meet, found from the folded state), `top` or
+    /// `back` (checked against it).
+    pub pad_side: PadSide,
+}
+
+/// Side of the film a contact's copper goes on.
+#[derive(Clone, Copy, Debug, Default, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "lowercase")]
+pub enum PadSide {
+    /// The side on which the pads meet once folded.
+    #[default]
+    Auto,
+    /// The top (marked) side.
+    Top,
+    /// The back side.
+    Back,
 }
 
 /// A side of a post in the flat.
@@ -83,6 +100,7 @@ impl Default for BiasedContact {
             box_depth_mm: 6.0,
             front_layers: 2,
             box_side: None,
+            pad_side: PadSide::Auto,
         }
     }
 }
@@ -267,26 +285,70 @@ impl Component for BiasedContact {
         // Mirror of the pass hole about the hinge: where the flap meets it.
         let tie = Point::new(0.0, 2.0 * ph - z);
         p.sites.push(("tie".into(), flap, tie));
-        let h = self.pad_mm / 2.0;
-        p.marks
-            .push(("pad".into(), Contour::rect(-h, z - h, 2.0 * h, 2.0 * h)));
-        p.marks
-            .push(("pad".into(), Contour::rect(-h, tie.y - h, 2.0 * h, 2.0 * h)));
-        let t = (pw - self.pad_mm) / 2.0 - 1.0;
-        if t >= 1.5 {
-            p.marks.push((
-                "terminal".into(),
-                Contour::rect(pw / 2.0 - 0.5 - t, 1.0, t, t),
-            ));
-        }
+        self.conductors(&mut p, [post, flap], z, tie.y);
         // Switch number in the free corner above the pad (centre of its box).
+        let h = self.pad_mm / 2.0;
         let corner = (pw - self.pad_mm) / 4.0;
         p.labels.push((
             format!("{}", self.switch),
-            Point::new(-pw / 2.0 + corner, (z + h + ph) / 2.0),
+            Point::new(pw / 2.0 - corner, (z + h + ph) / 2.0),
             2.0,
         ));
         p
+    }
+}
+
+impl BiasedContact {
+    /// The contact's copper: the post's pad (GND, bare round the pass hole
+    /// so the actuator through it never touches ground), the flap's pad
+    /// round the tie (the actuator's end: `switch N out`), a terminal for
+    /// each at the post's foot and the routes to them. The flap's route
+    /// crosses the living hinge beside the pad; the post's runs down the
+    /// other side strip.
+    fn conductors(&self, p: &mut Part, [post, flap]: [usize; 2], z: f64, tie_y: f64) {
+        use crate::sheet::conductor::{pad, route, Side, ROUTE_WIDTH_MM};
+        let side = match self.pad_side {
+            PadSide::Auto => Side::Contact,
+            PadSide::Top => Side::Top,
+            PadSide::Back => Side::Back,
+        };
+        let (pw, ph, h) = (self.post_width_mm, self.post_height_mm, self.pad_mm / 2.0);
+        let out = format!("switch {} out", self.switch);
+        let c = &mut p.conductors;
+        let sq = |x: f64, y: f64, s: f64| Contour::rect(x - s / 2.0, y - s / 2.0, s, s);
+        let mut gnd = pad("post_pad", "GND", post, sq(0.0, z, self.pad_mm), side);
+        let keep = self.pass_hole_mm / 2.0 + crate::sheet::conductor::PASS_CUTOUT_MM;
+        gnd.cutouts.push(Contour::circle(Point::new(0.0, z), keep));
+        gnd.closes = Some(self.switch);
+        c.pads.push(gnd);
+        let mut fp = pad("flap_pad", &out, flap, sq(0.0, tie_y, self.pad_mm), side);
+        fp.closes = Some(self.switch);
+        c.pads.push(fp);
+        // Terminals in the side strips at the post's foot.
+        let t = (pw / 2.0 - h - 0.75).min(2.5);
+        let (xl, xr) = (-(pw / 2.0 + h) / 2.0, (pw / 2.0 + h) / 2.0);
+        let ty = 0.5 + t / 2.0;
+        for (net, x) in [(out.as_str(), xl), ("GND", xr)] {
+            let mut term = pad(net, net, post, sq(x, ty, t), side);
+            term.terminal = true;
+            c.pads.push(term);
+        }
+        let ym = (z + h + ph) / 2.0;
+        let w = ROUTE_WIDTH_MM;
+        let pt = Point::new;
+        c.routes.push(route(
+            &out,
+            &[pt(-h / 2.0, tie_y - h + 0.5), pt(-h / 2.0, ym), pt(xl, ym), pt(xl, ty)],
+            side,
+            w,
+        ));
+        let y0 = z - h + 0.4;
+        c.routes.push(route(
+            "GND",
+            &[pt(h - 0.4, y0), pt(xr, y0), pt(xr, ty)],
+            side,
+            w,
+        ));
     }
 }
 

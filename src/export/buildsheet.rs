@@ -108,26 +108,7 @@ pub fn to_string(built: &Built) -> String {
             md(&a.to)
         );
     }
-    let pads = s.marks.iter().filter(|m| m.name.starts_with("pad")).count();
-    let pad_area: f64 = s
-        .marks
-        .iter()
-        .filter(|m| m.name.starts_with("pad"))
-        .map(|m| m.contour.area_mm2())
-        .sum();
-    if pads > 0 {
-        let _ = writeln!(o, "| conductive tape | {pads} pads, {pad_area:.0} mm² in all (ENGRAVE zones marked `pad`) |");
-    }
-    let terminals = s
-        .marks
-        .iter()
-        .filter(|m| m.name.starts_with("terminal"))
-        .count();
-    let _ = writeln!(
-        o,
-        "| lead wires | {} (supply + to the beam centre, and one per terminal) |",
-        terminals + 1
-    );
+    super::circuit_text::materials(built, &mut o);
     let glue = s.marks.iter().filter(|m| m.name == "glue").count();
     if glue > 0 {
         let _ = writeln!(
@@ -192,23 +173,14 @@ pub fn to_string(built: &Built) -> String {
     }
     let _ = writeln!(
         o,
-        "- Supply + ({:.3} A constant current) to the beam centre, where the actuators meet.",
-        p.current_a
+        "\nThen, in order (the wiring picture `{}.wiring.png` shows each net in its colour):\n",
+        d.design.name
     );
+    super::circuit_text::steps(built, &mut o);
+    let _ = writeln!(o, "\n![wiring]({}.wiring.png)", d.design.name);
     let _ = writeln!(
         o,
-        "- Each contact: conductive tape on both `pad` zones; its `terminal` zone to supply −."
-    );
-    if r.led_sites > 0 {
-        let _ = writeln!(o, "- LED panel: terminal a to contact 1, b to contact 2, V_LED to +5.1 V (its own supply).");
-        let _ = writeln!(
-            o,
-            "- Array 1 LEDs light while switch 1 is closed, array 2 while switch 2 is."
-        );
-    }
-    let _ = writeln!(
-        o,
-        "\n## Files\n\n- `{0}.svg`, `{0}.dxf`: the sheet to cut\n- `{0}.json`: the full report\n- `{0}.obj`: the folded shape\n- `{0}.png`: preview",
+        "\n## Files\n\n- `{0}.svg`, `{0}.dxf`: the sheet to cut\n- `{0}.json`: the full report\n- `{0}.obj`: the folded shape\n- `{0}.png`: preview\n- `{0}.wiring.svg`, `{0}.wiring.png`: the wiring picture",
         // A file-name-safe stem (checked on load) inside code spans, where
         // a backslash would show.
         d.design.name

@@ -63,6 +63,7 @@ pub fn report_with(built: &Built, plan: &Plan, findings: &[Finding]) -> Value {
         "model_inputs": built.inputs,
         "folded": built.folded_report,
         "mechanics": built.mechanics,
+        "circuit": built.circuit,
         "fabrication": {
             "job": plan.stats,
             "drc": findings,

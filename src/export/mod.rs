@@ -6,6 +6,7 @@
 //! is the one place where y is flipped.
 
 pub mod buildsheet;
+mod circuit_text;
 pub mod curves;
 pub mod dxf;
 pub mod fold;
@@ -15,6 +16,7 @@ pub mod obj;
 pub mod png;
 pub mod svg;
 pub mod text;
+pub mod wiring;
 pub mod write;
 
 pub use write::{write_atomic, OutputDir};
@@ -223,6 +225,14 @@ pub fn render(
             Format::Md => buildsheet::to_string(built).into_bytes(),
         };
         out.push((format!("{stem}.{}", f.extension()), bytes));
+        // The build sheet links the wiring picture: it comes with it.
+        if f == Format::Md {
+            out.push((
+                format!("{stem}.wiring.svg"),
+                wiring::to_string(built).into_bytes(),
+            ));
+            out.push((format!("{stem}.wiring.png"), wiring::to_png(built)?));
+        }
     }
     Ok(out)
 }

@@ -38,11 +38,17 @@ pub fn with_plan(built: &Built, plan: &crate::fab::Plan, opts: &Options) -> Resu
         ..opts.clone()
     };
     let text = super::svg::with_plan(built, plan, &preview);
+    rasterise(&text, &format!("{}.png", built.design.design.name))
+}
+
+/// An SVG drawn in mm as PNG bytes at [`PX_PER_MM`]; `name` is the file
+/// named in an error.
+pub fn rasterise(text: &str, name: &str) -> Result<Vec<u8>, Error> {
     let fail = |m: String| Error::Write {
-        path: format!("{}.png", built.design.design.name),
+        path: name.to_string(),
         source: std::io::Error::other(m),
     };
-    let tree = usvg::Tree::from_str(&text, &usvg_options()).map_err(|e| fail(e.to_string()))?;
+    let tree = usvg::Tree::from_str(text, &usvg_options()).map_err(|e| fail(e.to_string()))?;
     let size = tree.size();
     // The SVG is in mm; usvg sizes it at 96 dpi. Scale to PX_PER_MM.
     let mm_per_unit = 25.4 / 96.0;

@@ -18,17 +18,19 @@ use svg::Node;
 /// Inkscape's namespace, for the layer attributes.
 pub const INKSCAPE_NS: &str = "http://www.inkscape.org/namespaces/inkscape";
 
-struct Flip(Page);
+/// A page that flips y (y-up sheet to y-down SVG).
+pub(super) struct Flip(pub(super) Page);
 
 impl Flip {
-    fn p(&self, p: Point) -> (String, String) {
+    /// A sheet point as SVG coordinates.
+    pub(super) fn p(&self, p: Point) -> (String, String) {
         let q = self.0.to_page(p);
         (num(q.x), num(self.0.height_mm() - q.y))
     }
 }
 
 /// Path data of a tool path, arcs as SVG arcs.
-fn path_d(p: &FabPath, f: &Flip) -> String {
+pub(super) fn path_d(p: &FabPath, f: &Flip) -> String {
     let mut d = String::new();
     let (x, y) = f.p(p.vertices[0].p);
     d.push_str(&format!("M{x} {y}"));
@@ -216,7 +218,7 @@ fn legend(page: &Page, opts: &Options) -> Group {
                 .set("font-size", "3")
                 .set("fill", "#000000"),
         );
-        x += 10.0 + name.len() as f64 * 1.9;
+        x += 10.0 + name.len() as f64 * 2.2;
     }
     g
 }

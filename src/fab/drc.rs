@@ -408,7 +408,7 @@ pub fn check_design(
     stock_mm: Option<(f64, f64)>,
 ) -> Vec<Finding> {
     let mut out = check(&built.sheet, profile, stock_mm);
-    out.extend(device_findings(built));
+    out.extend(device_findings(built, profile));
     out
 }
 
@@ -419,13 +419,30 @@ pub fn check_built(
     stock_mm: Option<(f64, f64)>,
 ) -> (Option<super::Plan>, Vec<Finding>) {
     let (plan, mut findings) = check_all(&built.sheet, profile, stock_mm);
-    findings.extend(device_findings(built));
+    findings.extend(device_findings(built, profile));
     (plan, findings)
 }
 
-fn device_findings(built: &crate::build::Built) -> Vec<Finding> {
+fn device_findings(built: &crate::build::Built, profile: &Profile) -> Vec<Finding> {
     let mut out = built.mechanics.findings.clone();
     out.extend(built.assembly.iter().cloned());
+    out.extend(built.circuit_findings.iter().cloned());
+    // Pads that meet must meet over enough copper for this way of making
+    // them (tape cut by hand or by the machine).
+    for c in &built.circuit.contacts {
+        if c.meets_in.is_some() && c.overlap_mm2 < profile.pad_overlap_min_mm2 {
+            out.push(Finding {
+                severity: crate::finding::Severity::Error,
+                rule: crate::finding::Rule::PadOverlap,
+                part: c.pads[0].rsplit_once('.').map_or("", |p| p.0).to_string(),
+                at_mm: c.at_mm,
+                message: format!(
+                    "pads {} and {} of switch {} meet over {:.1} mm², less than the {} profile's {:.1} mm²",
+                    c.pads[0], c.pads[1], c.switch, c.overlap_mm2, profile.name, profile.pad_overlap_min_mm2
+                ),
+            });
+        }
+    }
     out
 }
 

@@ -47,6 +47,10 @@ pub enum What {
     Mark(String),
     /// A hatch line inside an engrave zone.
     Hatch,
+    /// A copper pad (by name).
+    Pad(String),
+    /// A copper-tape or yarn route (by net).
+    Route(String),
 }
 
 impl What {
@@ -54,7 +58,7 @@ impl What {
     #[must_use]
     pub fn name(&self) -> Option<&str> {
         match self {
-            What::Hole(n) | What::Mark(n) => Some(n),
+            What::Hole(n) | What::Mark(n) | What::Pad(n) | What::Route(n) => Some(n),
             _ => None,
         }
     }
@@ -76,6 +80,8 @@ impl std::fmt::Display for What {
             What::Perforation => f.write_str("perforation"),
             What::Mark(n) => write!(f, "mark {n}"),
             What::Hatch => f.write_str("hatch"),
+            What::Pad(n) => write!(f, "pad {n}"),
+            What::Route(n) => write!(f, "route {n}"),
         }
     }
 }
@@ -322,8 +328,9 @@ pub fn plan_or_plain(sheet: &Sheet, profile: &Profile) -> Plan {
 /// information last. The cut plan lists items not made (folds drawn as
 /// lines) in this order after its tour; the exporters draw one group per
 /// layer in this order.
-pub const LAYER_ORDER: [Layer; 6] = [
+pub const LAYER_ORDER: [Layer; 7] = [
     Layer::Engrave,
+    Layer::Conductor,
     Layer::FoldMountain,
     Layer::FoldValley,
     Layer::CutInner,
@@ -542,7 +549,44 @@ fn sheet_items(sheet: &Sheet, profile: &Profile) -> Result<SheetItems, FabError>
             }
         }
     }
+    items.extend(conductor_items(sheet, profile));
     Ok((items, tabs, sheet.labels.clone()))
+}
+
+/// The `CONDUCTOR` layer's paths: pads closed, routes open, engraved or
+/// drawn as the profile says (none when it omits them).
+fn conductor_items(sheet: &Sheet, profile: &Profile) -> Vec<Item> {
+    let op = match profile.conductor {
+        profile::ConductorMode::Engrave => Op::Engrave,
+        profile::ConductorMode::Pen => Op::Info,
+        profile::ConductorMode::Omit => return Vec::new(),
+    };
+    let item = |path: FabPath, part: &str, what: What| Item {
+        layer: Layer::Conductor,
+        op,
+        path,
+        part: part.to_string(),
+        what,
+        fold_deg: None,
+    };
+    let mut out = Vec::new();
+    for p in &sheet.conductors.pads {
+        for c in std::iter::once(&p.outline).chain(&p.cutouts) {
+            out.push(item(
+                FabPath::closed(c.clone()),
+                &p.part,
+                What::Pad(p.name.clone()),
+            ));
+        }
+    }
+    for r in &sheet.conductors.routes {
+        let path = FabPath {
+            vertices: r.points.iter().map(|&p| Vertex { p, bulge: 0.0 }).collect(),
+            closed: false,
+        };
+        out.push(item(path, &r.part, What::Route(r.net.clone())));
+    }
+    out
 }
 
 #[cfg(test)]

@@ -22,6 +22,20 @@ pub enum FoldStyle {
     Perforate,
 }
 
+/// What a machine does with the `CONDUCTOR` layer (where copper tape and
+/// conductive yarn go).
+#[derive(Clone, Copy, Debug, Deserialize, Serialize, PartialEq, Eq)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConductorMode {
+    /// Engraved at the engraving speed: the routes are marked on the film.
+    Engrave,
+    /// Drawn as lines for a pen tool (or by hand from the print); not part
+    /// of the cutting job.
+    Pen,
+    /// Left out of the job and the files.
+    Omit,
+}
+
 /// A machine profile.
 #[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields, default)]
@@ -70,6 +84,11 @@ pub struct Profile {
     /// one tour over all paths, each item still before the closed cut
     /// around it).
     pub marks_first: bool,
+    /// What is done with the `CONDUCTOR` layer.
+    pub conductor: ConductorMode,
+    /// Smallest overlap of two contact pads that must meet when their
+    /// switch is closed, mm² (design-rule check).
+    pub pad_overlap_min_mm2: f64,
 }
 
 impl Default for Profile {
@@ -95,6 +114,8 @@ impl Default for Profile {
             travel_mm_per_s: 200.0,
             pierce_s: 0.05,
             marks_first: false,
+            conductor: ConductorMode::Pen,
+            pad_overlap_min_mm2: 10.0,
         }
     }
 }
@@ -123,6 +144,7 @@ impl Profile {
                 engrave_mm_per_s: 100.0,
                 travel_mm_per_s: 300.0,
                 pierce_s: 0.02,
+                conductor: ConductorMode::Engrave,
                 ..p
             },
             // Drag-knife cutters (Silhouette, Cricut): no kerf, cannot
@@ -166,6 +188,8 @@ impl Profile {
             "origami-sim" => Profile {
                 name: "origami-sim".into(),
                 fold_opacity: true,
+                // Origami Simulator reads folds and cuts; marks confuse it.
+                conductor: ConductorMode::Omit,
                 colors: [
                     ("CUT_OUTER", "#000000"),
                     ("CUT_INNER", "#00FF00"),
@@ -254,6 +278,13 @@ impl Profile {
             r(k, v, 0.01, 10_000.0, "mm/s")?;
         }
         r("pierce_s", self.pierce_s, 0.0, 60.0, "s")?;
+        r(
+            "pad_overlap_min_mm2",
+            self.pad_overlap_min_mm2,
+            0.0,
+            2_500.0,
+            "mm²",
+        )?;
         for (k, v) in &self.colors {
             if !Layer::ALL.iter().any(|l| l.name() == k) {
                 return Err(Invalid::new(format!("colors.{k}"), "not a layer name"));

@@ -45,6 +45,10 @@ pub struct Design {
     /// Named numbers that expressions may use by their bare name.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub params: BTreeMap<String, f64>,
+    /// Copper the maker adds beyond the parts' own (pads and routes in
+    /// sheet coordinates).
+    #[serde(default, skip_serializing_if = "ExtraCopper::is_empty")]
+    pub circuit: ExtraCopper,
     /// The included templates, with the sections that hold for the parts
     /// under each prefix (empty for a design without includes).
     #[serde(skip)]
@@ -396,4 +400,67 @@ pub struct JoinSpec {
     /// Shift along the parent port from centred, mm.
     #[serde(default)]
     pub offset_mm: f64,
+}
+
+/// Extra copper in a template's `[circuit]`: pads and routes placed in
+/// sheet coordinates (mm, y up, as the findings and the report give them).
+#[derive(Clone, Debug, Default, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields, default)]
+pub struct ExtraCopper {
+    /// Extra pads.
+    pub pads: Vec<ExtraPad>,
+    /// Extra routes.
+    pub routes: Vec<ExtraRoute>,
+}
+
+impl ExtraCopper {
+    /// Nothing added.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.pads.is_empty() && self.routes.is_empty()
+    }
+}
+
+/// A square pad of copper tape.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ExtraPad {
+    /// Its name.
+    pub name: String,
+    /// Its net.
+    pub net: String,
+    /// Centre, sheet mm.
+    pub at_mm: [f64; 2],
+    /// Side of the square, mm.
+    pub size_mm: f64,
+    /// `top`, `back` or `both`.
+    #[serde(default = "top")]
+    pub side: String,
+    /// A terminal (where a lead is connected).
+    #[serde(default)]
+    pub terminal: bool,
+}
+
+/// A strip of copper tape or a run of yarn.
+#[derive(Clone, Debug, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ExtraRoute {
+    /// Its net.
+    pub net: String,
+    /// Centre line, sheet mm.
+    pub points_mm: Vec<[f64; 2]>,
+    /// `top`, `back` or `both`.
+    #[serde(default = "top")]
+    pub side: String,
+    /// Width, mm.
+    #[serde(default = "route_width")]
+    pub width_mm: f64,
+}
+
+fn top() -> String {
+    "top".into()
+}
+
+fn route_width() -> f64 {
+    0.8
 }
