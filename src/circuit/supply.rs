@@ -48,8 +48,9 @@ pub fn add_supply(
         }
         c
     };
-    let s = SUPPLY_PAD_MM.min(beam_width_mm - 2.0);
-    let t = TERMINAL_MM.min(beam_width_mm - 2.0);
+    // A narrow beam still gets pads: 1 mm at least, inside the strip.
+    let s = SUPPLY_PAD_MM.min(beam_width_mm - 2.0).max(1.0);
+    let t = TERMINAL_MM.min(beam_width_mm - 2.0).max(1.0);
     let c = &mut sheet.conductors;
     // Tape wrapped through the tie hole onto both faces: the two
     // actuators' knots sit on opposite sides of the beam.

@@ -50,11 +50,15 @@ pub fn steps(built: &Built, o: &mut String) {
         let _ = writeln!(o, "{n}. {text}");
     };
     let mut by_part: BTreeMap<(&str, Side), Vec<String>> = BTreeMap::new();
+    let mut bare: Vec<&str> = Vec::new();
     for p in &c.pads {
         by_part
             .entry((p.part.as_str(), p.side))
             .or_default()
             .push(format!("`{}` ({})", md(&p.name), md(&p.net)));
+        if !p.cutouts.is_empty() {
+            bare.push(&p.part);
+        }
     }
     for ((part, side), pads) in &by_part {
         let shown: Vec<&String> = pads.iter().take(6).collect();
@@ -62,7 +66,7 @@ pub fn steps(built: &Built, o: &mut String) {
         step(
             o,
             format!(
-                "Copper on {}, {}: {}{} and the routes between them, as the `CONDUCTOR` layer draws them. Keep tape off the bare ring round each pass hole.",
+                "Copper on {}, {}: {}{} and the routes between them, as the `CONDUCTOR` layer draws them.{}",
                 md(part),
                 match side {
                     Side::Back => "on the back (unmarked) side",
@@ -70,7 +74,12 @@ pub fn steps(built: &Built, o: &mut String) {
                     _ => "on the top (marked) side",
                 },
                 shown.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", "),
-                if more > 0 { format!(" and {more} more") } else { String::new() }
+                if more > 0 { format!(" and {more} more") } else { String::new() },
+                if bare.contains(part) && *side != Side::Both {
+                    " Keep tape off the bare ring round the pass hole: the actuator passes there."
+                } else {
+                    ""
+                }
             ),
         );
     }

@@ -91,7 +91,7 @@ pub fn to_string(built: &Built) -> String {
         }
     }
     let mut page = Page::of(built);
-    page.rect.y0 -= LINE_MM * (nets.len() as f64 + 1.5);
+    page.rect.y0 -= LINE_MM * (nets.len() as f64 + 2.5);
     let f = Flip(page);
     let mut out = header(&page, &format!("{} - wiring", built.design.design.name));
     sheet_lines(built, &f, &mut out);
@@ -143,6 +143,14 @@ pub fn to_string(built: &Built) -> String {
         "</g>\n<g id=\"legend\" font-family=\"sans-serif\" font-size=\"2.8\">"
     );
     let circuit = &built.circuit;
+    let (nx, ny) = f.p(Point::new(
+        page.rect.x0 + super::PAGE_MARGIN_MM,
+        page.rect.y0 + LINE_MM * (nets.len() as f64 + 1.5),
+    ));
+    let _ = writeln!(
+        out,
+        "<text x=\"{nx}\" y=\"{ny}\" fill=\"#000000\">Nets (dashed: copper on the back of the film)</text>"
+    );
     for (k, n) in nets.iter().enumerate() {
         let y = page.rect.y0 + LINE_MM * (nets.len() as f64 - k as f64 + 0.5);
         let x0 = page.rect.x0 + super::PAGE_MARGIN_MM;
@@ -162,7 +170,7 @@ pub fn to_string(built: &Built) -> String {
         let (tx, ty) = f.p(Point::new(x0 + 8.0, y));
         let _ = writeln!(
             out,
-            "<text x=\"{tx}\" y=\"{ty}\" fill=\"#000000\">{} - {terms} terminal(s), {len:.0} mm of route (dashed: on the back)</text>",
+            "<text x=\"{tx}\" y=\"{ty}\" fill=\"#000000\">{} - {terms} terminal(s), {len:.0} mm of route</text>",
             super::text::svg(n)
         );
     }
