@@ -267,7 +267,7 @@ impl Component for LedPanel {
             return Err(Invalid::new(
                 "pitch_mm",
                 format!(
-                    "array 2's legs, half a pitch over, stand {off:.3} mm from array 1's; use twice leg_spacing_mm ({:.2} mm) or at least {:.2} mm more or less",
+                    "array 2's legs, half a pitch over, stand {off:.3} mm from array 1's lines (the FOLD export cannot split the panel); use twice leg_spacing_mm ({:.2} mm) or a pitch that differs from it by {:.2} mm at least",
                     2.0 * self.leg_spacing_mm,
                     2.0 * (self.leg_hole_mm + 0.1)
                 ),
