@@ -211,7 +211,7 @@ fn downloads_are_byte_identical_to_cutfold_build() {
             .filter(|n| !n.ends_with(".manifest.json"))
             .collect();
         names.sort();
-        assert_eq!(names.len(), 8, "{names:?}");
+        assert_eq!(names.len(), 10, "{names:?}");
         for name in &names {
             let (status, bytes) = get(&url, &format!("api/files/{name}?{q}"));
             assert_eq!(status, 200, "{name}");

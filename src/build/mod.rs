@@ -9,7 +9,9 @@
 //! assert!((t - 4.240).abs() < 0.001); // leftover heat; Eq. 2 gives 4.255 s
 //! ```
 
+mod annotate;
 mod clamp;
+mod wire;
 
 use crate::components::{self, ActuatorTie, AnyComponent, BeamRole, Context, Structure};
 use crate::compose::{Assembly, Part};
@@ -18,11 +20,10 @@ use crate::folded::Folded;
 use crate::geom::Contour;
 use crate::input::Design;
 use crate::model::{self, beam::BeamGeometry, DerivedGeometry, Inputs, Prediction};
-use crate::sheet::{Label, Layer, Sheet};
+use crate::sheet::Sheet;
 pub use crate::states::BeamPose;
 use clamp::clamp_geometry;
 use glam::DVec3;
-use kurbo::Point;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -98,6 +99,11 @@ pub struct Built {
     /// Every oscillator of a design made of several (the first is the one
     /// `inputs` and `prediction` describe); empty for a single one.
     pub oscillators: Vec<Oscillator>,
+    /// The netlist in both stable states.
+    pub circuit: crate::circuit::Circuit,
+    /// The circuit's design-rule findings (pads that must meet, shorts,
+    /// floating copper, the supply path of each switch).
+    pub circuit_findings: Vec<crate::finding::Finding>,
 }
 
 /// A composition error tied to the key that caused it, so the user is
@@ -310,6 +316,13 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         BuildError::FoldNotOnEdge { ref part, .. } => at_key(format!("parts.{part}"), e),
         e => e,
     })?;
+    wire::scope_nets(&mut sheet, |part| {
+        if beams.len() > 1 {
+            design.prefix_of(&beam_of(part).0).to_string()
+        } else {
+            String::new()
+        }
+    });
     let folded = Folded::fold(&sheet);
 
     // The folded net holds each beam straight; once clamped and buckled its
@@ -487,7 +500,11 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         });
     }
     let first = oscillators[0].clone();
-    annotate(&mut sheet, design, &oscillators);
+    for (o, (_, beam)) in oscillators.iter().zip(&beams) {
+        wire::supply_and_actuators(&mut sheet, o, beam, &spans, beams.len() > 1);
+    }
+    wire::extra_copper(&mut sheet, &design.circuit);
+    annotate::annotate(&mut sheet, design, &oscillators);
     let mut assembly = crate::assembly::check(&sheet, &folded, &resolved);
     let span_names: Vec<(String, String)> = first
         .folded_report
@@ -501,6 +518,8 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         &states,
         design.material.thickness_mm,
     ));
+    crate::circuit::resolve_sides(&mut sheet, &states);
+    let (circuit, circuit_findings) = crate::circuit::analyse(&sheet, &states);
     let mut folded_report = first.folded_report;
     folded_report.led_sites = led[0] + led[1];
     folded_report.led_arrays = led;
@@ -522,60 +541,9 @@ pub fn build(design: &Design) -> Result<Built, BuildError> {
         } else {
             Vec::new()
         },
+        circuit,
+        circuit_findings,
     })
-}
-
-/// Writes the prediction onto the ANNOTATE layer, below the sheet: the
-/// verdict, and with several oscillators one verdict each.
-fn annotate(sheet: &mut Sheet, design: &Design, oscillators: &[Oscillator]) {
-    let bb = sheet.bounding_box();
-    let h = 3.0;
-    let mut lines = vec![format!(
-        "{} - cutfold {} - {}, {} mm",
-        design.design.name,
-        env!("CARGO_PKG_VERSION"),
-        design.material.film,
-        design.material.thickness_mm
-    )];
-    for o in oscillators {
-        let verdict = model::text::verdict(&o.inputs, &o.prediction, "");
-        for (k, line) in verdict.lines().enumerate() {
-            lines.push(if oscillators.len() > 1 && k == 0 {
-                format!("{}: {line}", o.prefix)
-            } else {
-                line.to_string()
-            });
-            // The band on its own line, so the prediction line keeps its
-            // width.
-            if k == 0 && o.prediction.delay_s.or(o.prediction.t_osc_s).is_some() {
-                if let Some(b) = model::tolerance::band_text(&o.tolerance) {
-                    lines.push(b);
-                }
-            }
-        }
-    }
-    // Wrapped to the cut extent's width, so the text never widens the sheet.
-    let chars = ((bb.width() / (h * crate::sheet::CHAR_WIDTH_EM)).floor() as usize).max(24);
-    // Control characters (refused in templates, possible from a script)
-    // become spaces first, as the writers show them.
-    let lines: Vec<String> = lines
-        .iter()
-        .map(|l| l.replace(|c: char| c.is_control(), " "))
-        .flat_map(|l| {
-            textwrap::wrap(&l, chars)
-                .into_iter()
-                .map(|c| c.into_owned())
-                .collect::<Vec<_>>()
-        })
-        .collect();
-    for (k, text) in lines.into_iter().enumerate() {
-        sheet.labels.push(Label {
-            text,
-            at: Point::new(bb.x0, bb.y0 - 6.0 - k as f64 * (h * 1.6)),
-            height_mm: h,
-            layer: Layer::Annotate,
-        });
-    }
 }
 
 #[cfg(test)]
