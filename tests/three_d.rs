@@ -153,3 +153,54 @@ fn glb_passes_the_khronos_validator_when_available() {
     );
     assert_eq!(out.matches("\"errors\":0").count(), files.len(), "{out}");
 }
+
+/// Assimp (the Open Asset Import Library, as `assimp info`) loads every
+/// template's OBJ and glTF: one mesh per part plus the actuator lines.
+#[test]
+fn assimp_loads_every_obj_and_glb() {
+    let have = Command::new("assimp").arg("version").output().is_ok();
+    if !common::optional_reader(have, "CUTFOLD_REQUIRE_ASSIMP", "assimp") {
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    for t in common::templates() {
+        let b = common::template(&t, &[]);
+        let mut parts: Vec<&str> = b.sheet.faces.iter().map(|f| f.part.as_str()).collect();
+        parts.sort_unstable();
+        parts.dedup();
+        let obj = dir.path().join("d.obj");
+        std::fs::write(&obj, export::obj::to_string(&b)).unwrap();
+        let o = Command::new("assimp")
+            .arg("info")
+            .arg(&obj)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&o.stdout);
+        assert!(o.status.success(), "{t}: {text}");
+        let meshes = text
+            .lines()
+            .find_map(|l| l.strip_prefix("Meshes:"))
+            .and_then(|n| n.trim().parse::<usize>().ok());
+        assert_eq!(
+            meshes,
+            Some(parts.len() + b.folded_report.actuators.len()),
+            "{t}: {text}"
+        );
+        for p in &parts {
+            let name = format!("({})", p.replace('.', "_"));
+            assert!(text.contains(&name), "{t}: no mesh {name}");
+        }
+        let glb = dir.path().join("d.glb");
+        std::fs::write(&glb, export::glb::to_bytes(&b).unwrap()).unwrap();
+        let o = Command::new("assimp")
+            .arg("info")
+            .arg(&glb)
+            .output()
+            .unwrap();
+        assert!(
+            o.status.success(),
+            "{t}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    }
+}
