@@ -309,3 +309,116 @@ fn every_part_number_at_an_extreme_is_built_or_refused_never_a_panic() {
     }
     assert!(panics.is_empty(), "panicked on: {panics:#?}");
 }
+
+#[test]
+fn below_the_threshold_the_reason_gives_the_steady_force_it_reaches() {
+    // At 0.50 A the actuator settles where its Joule heat, rising with R,
+    // equals its loss: θ = I²R / (λ − I²Rα), a force c_T·θ short of N.
+    let b = reference(&["supply.current_a=0.50"]);
+    let a = &b.inputs.actuators[0];
+    let p0_w = 0.25 * a.r_ohm;
+    let theta_c = p0_w / (a.lambda_w_per_c - p0_w * a.alpha_per_c);
+    let steady_n = a.c_t_n_per_c * theta_c;
+    assert!(steady_n < b.inputs.halves[0].n_n, "{steady_n}");
+    let r = &b.prediction.reasons;
+    assert_eq!(r.len(), 2, "one reason per switch: {r:?}");
+    let words = format!("steady thermal force {steady_n:.3} N never reaches the N = ");
+    assert!(
+        r[0].starts_with("switch 1: supply current 0.500 A"),
+        "{r:?}"
+    );
+    assert!(r[0].contains(&words), "{words} in {r:?}");
+}
+
+#[test]
+fn the_stall_reason_gives_the_leftover_and_reset_forces_and_the_stall_current() {
+    let b = reference(&["supply.current_a=0.80"]);
+    let p = &b.prediction;
+    let s = p.stall.as_ref().unwrap();
+    // The reset force is the calibrated fraction of the net force N.
+    let n = b.inputs.halves[0].n_n.max(b.inputs.halves[1].n_n);
+    assert!((s.reset_force_n - 0.0278 * n).abs() < 1e-12, "{s:?}");
+    assert!(s.leftover_force_n > s.reset_force_n && s.margin_n < 0.0);
+    assert_eq!(p.reasons.len(), 1, "{:?}", p.reasons);
+    let r = &p.reasons[0];
+    let want = format!(
+        "at 0.800 A the released actuator still pulls {:.4} N as the other snaps (its contact re-closes above {:.4} N)",
+        s.leftover_force_n, s.reset_force_n
+    );
+    assert!(r.starts_with(&want), "{r}");
+    assert!(r.ends_with("(stall above 0.643 A)"), "{r}");
+}
+
+#[test]
+fn a_snap_that_needs_no_force_says_which_switch() {
+    // A snap 1.68 mm below the rest apex: the film's pull over that
+    // travel (−0.28 N/mm × −1.68 mm = 0.47 N) already exceeds the 0.42 N
+    // snap force, so nothing is left for the thermal force to add.
+    let b = reference(&["beam.w_snap_mm=-3.8"]);
+    let p = &b.prediction;
+    assert_eq!(p.limit, Some(Reason::NoForce));
+    assert!(p.i_min_a.is_none() && p.window_a.is_none());
+    assert_eq!(p.reasons.len(), 2, "{:?}", p.reasons);
+    let n = b.inputs.halves[0].n_n;
+    assert!((n - (0.42 - 0.28 * 1.68)).abs() < 1e-12, "{n}");
+    assert_eq!(
+        p.reasons[0],
+        format!("switch 1: the snap needs no actuator force (N = {n:.4} N); check the beam values")
+    );
+}
+
+#[test]
+fn eq2_warns_with_the_cooling_time_constant_and_the_steady_period() {
+    let b = reference(&["model.heat=eq2"]);
+    let p = &b.prediction;
+    let tau_c = b.inputs.actuators[0].tau_cool_s;
+    // C_th / λ divided by the cooling ratio 3.
+    assert!((tau_c - 2.99e-2 / 2.31e-2 / 3.0).abs() < 1e-12, "{tau_c}");
+    let want = format!(
+        "Eq. 2 assumes each pull starts at ambient; with the released actuator cooling at τ_c = {tau_c:.3} s the steady period is {:.3} s",
+        p.t_osc_leftover_s.unwrap()
+    );
+    assert_eq!(p.warnings, vec![want]);
+    // The default (leftover) model, a design that does not run, and a
+    // single switch have nothing to warn about.
+    assert!(reference(&[]).prediction.warnings.is_empty());
+    let stalled = reference(&["model.heat=eq2", "supply.current_a=0.80"]);
+    assert!(stalled.prediction.warnings.is_empty());
+    let one = common::template("templates/switch.toml", &["model.heat=eq2"]);
+    assert!(one.prediction.warnings.is_empty());
+}
+
+#[test]
+fn each_half_period_outlasts_the_cooling_time_at_the_reset_fraction() {
+    // T_cool: from the threshold down to f·N at τ_c, τ_c·ln(1/f).
+    let b = reference(&[]);
+    let p = &b.prediction;
+    let tau_c = 2.99e-2 / 2.31e-2 / 3.0;
+    let t_cool = tau_c * (1.0_f64 / 0.0278).ln();
+    assert!((p.t_cool_s - t_cool).abs() < 1e-9, "{}", p.t_cool_s);
+    let [h1, h2] = p.half_periods_s.unwrap();
+    assert!(h1 > p.t_cool_s && h2 > p.t_cool_s, "{h1} {h2}");
+    // Alike actuators pull for equal halves.
+    assert!((p.duty_cycle.unwrap() - 0.5).abs() < 1e-12);
+}
+
+#[test]
+fn each_snap_adds_its_duration_to_the_period() {
+    let s = 0.05;
+    let snap = format!("model.snap_duration_s={s}");
+    let b = reference(&[&snap, "model.heat=eq2"]);
+    let p = &b.prediction;
+    let plain = reference(&["model.heat=eq2"]).prediction;
+    // Pulls from ambient do not depend on the snap: two snaps per period.
+    let t = p.t_osc_s.unwrap();
+    assert!((t - plain.t_osc_s.unwrap() - 2.0 * s).abs() < 1e-12, "{t}");
+    // Leftover heat: the two steady halves and two snaps.
+    let l = reference(&[&snap]).prediction;
+    let [h1, h2] = l.half_periods_s.unwrap();
+    assert!((l.t_osc_s.unwrap() - (h1 + h2 + 2.0 * s)).abs() < 1e-12);
+    // A single switch snaps once, after its pull.
+    let one = common::template("templates/switch.toml", &[&snap]);
+    let plain_one = common::template("templates/switch.toml", &[]);
+    let d = one.prediction.delay_s.unwrap() - plain_one.prediction.delay_s.unwrap();
+    assert!((d - s).abs() < 1e-12, "{d}");
+}
