@@ -286,3 +286,137 @@ fn the_width_search_agrees_with_the_all_pairs_scan_on_stars() {
         assert_eq!(narrowest(&c), narrowest_all_pairs(&c), "{k} spikes");
     }
 }
+
+#[test]
+fn a_strip_exactly_the_minimum_wide_passes_and_a_hair_narrower_fails() {
+    let profile = Profile {
+        min_feature_mm: 0.5,
+        ..Profile::default()
+    };
+    let on = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 0.5))]);
+    assert!(
+        rules(&on, &profile).is_empty(),
+        "{:?}",
+        rules(&on, &profile)
+    );
+    let past = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 0.499))]);
+    let r = rules(&past, &profile);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::NarrowFeature);
+    assert!(r[0].1.contains("is 0.499 mm across"), "{}", r[0].1);
+}
+
+#[test]
+fn a_hole_as_wide_as_the_kerf_cannot_be_cut_and_one_a_hair_wider_can() {
+    // A 1.0 mm hole: the beam would burn the whole of it.
+    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+    s.holes.push(Hole {
+        part: "p".into(),
+        name: "h".into(),
+        face: 0,
+        contour: Contour::circle(Point::new(10.0, 10.0), 0.5),
+    });
+    let kerf = |k: f64| {
+        rules(
+            &s,
+            &Profile {
+                kerf_mm: k,
+                ..Profile::default()
+            },
+        )
+    };
+    let r = kerf(1.0);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::Kerf);
+    assert!(r[0].1.contains("is 1.000 mm across"), "{}", r[0].1);
+    assert!(kerf(0.999).is_empty(), "{:?}", kerf(0.999));
+}
+
+#[test]
+fn a_bridge_exactly_the_minimum_wide_is_no_warning() {
+    // A 2 mm hole 0.5 mm from the face's left edge.
+    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+    s.holes.push(Hole {
+        part: "p".into(),
+        name: "h".into(),
+        face: 0,
+        contour: Contour::circle(Point::new(1.5, 10.0), 1.0),
+    });
+    let min = |m: f64| {
+        rules(
+            &s,
+            &Profile {
+                min_feature_mm: m,
+                ..Profile::default()
+            },
+        )
+    };
+    assert!(min(0.5).is_empty(), "{:?}", min(0.5));
+    let r = min(0.501);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::ThinBridge);
+    assert!(r[0].1.contains("only 0.500 mm of film"), "{}", r[0].1);
+}
+
+#[test]
+fn a_fold_end_within_a_micrometre_of_the_edge_is_on_it() {
+    let mut s = sheet(vec![
+        face("a", Contour::rect(0.0, 0.0, 10.0, 10.0)),
+        face("b", Contour::rect(10.0, 0.0, 10.0, 10.0)),
+    ]);
+    s.folds.push(Fold {
+        a: Point::new(10.0, 0.0),
+        b: Point::new(10.0, 10.0 - 0.5e-6),
+        angle_deg: 90.0,
+        faces: [0, 1],
+        part: "p".into(),
+    });
+    assert!(rules(&s, &Profile::default()).is_empty());
+    s.folds[0].b = Point::new(10.0, 10.0 - 2e-6);
+    let r = rules(&s, &Profile::default());
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::FoldEnd);
+    // The fold's other end sits on another fold: no finding there either.
+    s.folds[0].b = Point::new(10.0, 10.0);
+    s.folds[0].a = Point::new(10.0, 5.0);
+    s.folds.push(Fold {
+        a: Point::new(0.0, 5.0),
+        b: Point::new(20.0, 5.0),
+        angle_deg: 90.0,
+        faces: [0, 1],
+        part: "p".into(),
+    });
+    assert!(rules(&s, &Profile::default()).is_empty());
+}
+
+#[test]
+fn a_slit_is_measured_at_its_width_wherever_the_contour_starts() {
+    // A 30 × 10 strip with a 0.35 mm slit cut 8 mm in from the bottom:
+    // the width is the slit's, at the slit, from any starting vertex.
+    let corners = [
+        (0.0, 0.0),
+        (14.825, 0.0),
+        (14.825, 8.0),
+        (15.175, 8.0),
+        (15.175, 0.0),
+        (30.0, 0.0),
+        (30.0, 10.0),
+        (0.0, 10.0),
+    ]
+    .map(|(x, y)| Point::new(x, y));
+    for r in 0..corners.len() {
+        let mut pts = corners.to_vec();
+        pts.rotate_left(r);
+        let (w, at) = narrowest(&Contour::polygon(&pts)).unwrap();
+        assert!((w - 0.35).abs() < 1e-9, "start {r}: {w}");
+        assert!(
+            (at.x - 15.0).abs() <= 0.18 && at.y <= 8.0,
+            "start {r}: {at:?}"
+        );
+    }
+    // And the check names it under the blade profile's 0.8 mm minimum.
+    let s = sheet(vec![face("a", Contour::polygon(&corners))]);
+    let r = rules(&s, &Profile::built_in("blade").unwrap());
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert!(r[0].1.contains("is 0.350 mm across"), "{}", r[0].1);
+}
