@@ -115,6 +115,13 @@ fn beam_not_precompressed_is_not_bistable() {
         .reasons
         .iter()
         .any(|r| r.contains("not bistable")));
+    // No current can make it work: no threshold, no window.
+    assert_eq!(
+        b.prediction.limit,
+        Some(cutfold::model::Reason::NotBistable)
+    );
+    assert_eq!(b.prediction.i_min_a, None);
+    assert_eq!(b.prediction.window_a, None);
 }
 
 #[test]

@@ -328,6 +328,38 @@ mod tests {
     }
 
     #[test]
+    fn a_root_search_that_cannot_converge_stops_at_its_iteration_limit() {
+        // A function undefined inside its bracket never narrows it: the
+        // search gives up after its 200 iterations, with no root, instead
+        // of hanging the build.
+        let calls = std::cell::Cell::new(0_usize);
+        let f = |x: f64| {
+            calls.set(calls.get() + 1);
+            match x {
+                0.0 => -1.0,
+                1.0 => 1.0,
+                _ => f64::NAN,
+            }
+        };
+        assert_eq!(root(0.0, 1.0, f), None);
+        // Two evaluations per iteration, and the bracket's ends.
+        assert!((400..=410).contains(&calls.get()), "{} calls", calls.get());
+        // A step inside the bracket is found by halving, well within it.
+        calls.set(0);
+        let step = |x: f64| {
+            calls.set(calls.get() + 1);
+            if x < 0.3 {
+                -1.0
+            } else {
+                1.0
+            }
+        };
+        let x = root(0.0, 1.0, step).unwrap();
+        assert!((x - 0.3).abs() < 1e-13, "{x}");
+        assert!(calls.get() < 200, "{} calls", calls.get());
+    }
+
+    #[test]
     fn eq2_reference_numbers() {
         let a = reference();
         let n = 0.7644;
