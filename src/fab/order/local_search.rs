@@ -60,9 +60,11 @@ impl Planner<'_> {
                     .collect()
             })
             .collect();
+        // The head is no unit: it has one more unit to list than a unit
+        // (in a group of two, both: reversing the whole group is a move).
         let head_nbrs: Vec<usize> = tree
             .nearest_neighbor_iter(arr(head))
-            .take(k)
+            .take(NEIGHBOURS.min(n))
             .map(|q| q.data)
             .collect();
         // ids[p]: identity of the unit at position p; pos[id]: its position.

@@ -101,3 +101,92 @@ fn a_dash_across_a_notch_of_its_outline_still_runs_before_it() {
         assert_eq!(o.items[0].what, crate::fab::What::Perforation, "start {r}");
     }
 }
+
+/// Tool-up travel of open lines run in this order, each from its first
+/// point to its second, from `start`, mm.
+fn travel_of(lines: &[(Point, Point)], start: Point) -> f64 {
+    let mut at = start;
+    let mut t = 0.0;
+    for &(a, b) in lines {
+        t += at.distance(a);
+        at = b;
+    }
+    t
+}
+
+/// Whether reversing a run of `lines` (each line in it turned round) or
+/// moving one line elsewhere, either way round, shortens the travel.
+fn improvable(lines: &[(Point, Point)], start: Point) -> Option<Vec<(Point, Point)>> {
+    let t = travel_of(lines, start);
+    let n = lines.len();
+    let better = |v: &Vec<(Point, Point)>| travel_of(v, start) < t - 1e-9;
+    for i in 0..n {
+        for j in i..n {
+            let mut v = lines.to_vec();
+            v[i..=j].reverse();
+            for l in &mut v[i..=j] {
+                *l = (l.1, l.0);
+            }
+            if better(&v) {
+                return Some(v);
+            }
+        }
+        for q in 0..n {
+            for turn in [false, true] {
+                let mut v = lines.to_vec();
+                let mut l = v.remove(i);
+                if turn {
+                    l = (l.1, l.0);
+                }
+                v.insert(q, l);
+                if better(&v) {
+                    return Some(v);
+                }
+            }
+        }
+    }
+    None
+}
+
+#[test]
+fn groups_of_two_and_three_paths_cannot_be_shortened_by_one_move() {
+    // Scattered short lines on a 100 mm square from a fixed seed: no
+    // reversal of a run and no move of one line shortens the planned
+    // travel, which is often shorter than the nearest-neighbour tour.
+    let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64 * 100.0
+    };
+    let mut improved = [0; 4];
+    for n in [2, 3] {
+        for _ in 0..300 {
+            let lines: Vec<(Point, Point)> = (0..n)
+                .map(|_| (Point::new(next(), next()), Point::new(next(), next())))
+                .collect();
+            let items = lines
+                .iter()
+                .map(|&(a, b)| item(FabPath::line(a, b), Layer::FoldValley))
+                .collect();
+            let o = order(items, &[], Point::ZERO, false);
+            let run: Vec<(Point, Point)> = o
+                .items
+                .iter()
+                .map(|i| (i.path.start(), i.path.end()))
+                .collect();
+            assert!((travel_of(&run, Point::ZERO) - o.travel_mm).abs() < 1e-9);
+            assert!(
+                improvable(&run, Point::ZERO).is_none(),
+                "{n} paths run as {run:?} ({} mm): {:?} is shorter",
+                o.travel_mm,
+                improvable(&run, Point::ZERO)
+            );
+            if o.travel_mm < o.greedy_mm - 1e-6 {
+                improved[n] += 1;
+            }
+        }
+    }
+    assert!(improved[2] > 10 && improved[3] > 10, "{improved:?}");
+}
