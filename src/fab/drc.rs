@@ -69,10 +69,10 @@ fn self_intersection(c: &Contour) -> Option<Point> {
     let n = pts.len();
     for i in 0..n {
         let (a, b) = (pts[i], pts[(i + 1) % n]);
+        // Neighbours along the contour share an end, which never counts
+        // as a crossing (seg_intersect wants both parameters inside), so
+        // the first and last segments need no exception.
         for j in i + 2..n {
-            if i == 0 && j == n - 1 {
-                continue;
-            }
             if let Some(p) = seg_intersect(a, b, pts[j], pts[(j + 1) % n]) {
                 return Some(p);
             }

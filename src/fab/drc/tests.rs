@@ -65,7 +65,36 @@ fn a_notch_leaves_its_neck_width() {
 
 #[test]
 fn a_contour_crossing_itself_through_its_closing_segment_is_found() {
-    // The last segment (back to the start) crosses the second one.
+    // A square with a tail: the closing segment, from (0, 10) back to the
+    // start at (5, −5), crosses the bottom edge at (10/3, 0). With points
+    // along the tail, the bottom edge is the sixth segment of nine.
+    let tail = [(5.0, -5.0), (0.0, 0.0)];
+    let long_tail = [
+        (5.0, -5.0),
+        (4.0, -4.0),
+        (3.0, -3.0),
+        (2.0, -2.0),
+        (1.0, -1.0),
+        (0.0, 0.0),
+    ];
+    for t in [&tail[..], &long_tail[..]] {
+        let pts: Vec<Point> = t
+            .iter()
+            .chain(&[(10.0, 0.0), (10.0, 10.0), (0.0, 10.0)])
+            .map(|&(x, y)| Point::new(x, y))
+            .collect();
+        let p = self_intersection(&Contour::polygon(&pts)).expect("crossing");
+        assert!(
+            (p.x - 10.0 / 3.0).abs() < 1e-9 && p.y.abs() < 1e-9,
+            "{} points: {p:?}",
+            pts.len()
+        );
+    }
+}
+
+#[test]
+fn a_contour_crossing_itself_is_found_and_a_square_is_not() {
+    // The third segment crosses the first.
     let pts = [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
     let p = self_intersection(&Contour::polygon(&pts)).expect("crossing");
     assert!(
