@@ -398,8 +398,14 @@ fn each_half_period_outlasts_the_cooling_time_at_the_reset_fraction() {
     assert!((p.t_cool_s - t_cool).abs() < 1e-9, "{}", p.t_cool_s);
     let [h1, h2] = p.half_periods_s.unwrap();
     assert!(h1 > p.t_cool_s && h2 > p.t_cool_s, "{h1} {h2}");
-    // Alike actuators pull for equal halves.
+    // Alike actuators pull for equal halves; an oscillator has a period,
+    // not a delay.
     assert!((p.duty_cycle.unwrap() - 0.5).abs() < 1e-12);
+    assert_eq!(p.delay_s, None);
+    assert!(p.works());
+    let stalled = reference(&["supply.current_a=0.80"]).prediction;
+    assert_eq!((stalled.delay_s, stalled.t_osc_s), (None, None));
+    assert!(!stalled.works());
 }
 
 #[test]
