@@ -204,6 +204,49 @@ mod tests {
     }
 
     #[test]
+    fn shallow_corners_are_mitred_not_taken_for_tangents() {
+        // A regular hexagon of side 10 mm turns 60° at each corner: grown
+        // by d, each corner moves out along its bisector to d / cos 30°
+        // beyond the old one, and the area grows by P·d + 6 d² tan 30°.
+        let r_mm = 10.0;
+        let pts: Vec<Point> = (0..6)
+            .map(|k| {
+                let a = std::f64::consts::PI / 3.0 * k as f64;
+                Point::new(r_mm * a.cos(), r_mm * a.sin())
+            })
+            .collect();
+        let c = Contour::polygon(&pts);
+        let d = 0.5;
+        let o = offset_right(&c, d).unwrap();
+        assert_eq!(o.vertices.len(), 6);
+        let tan30 = (std::f64::consts::PI / 6.0).tan();
+        let want = c.area_mm2() + c.perimeter_mm() * d + 6.0 * d * d * tan30;
+        assert!(
+            (o.area_mm2() - want).abs() < 1e-9,
+            "{} vs {want}",
+            o.area_mm2()
+        );
+        let out = r_mm + d / (std::f64::consts::PI / 6.0).cos();
+        for v in &o.vertices {
+            assert!((v.p.to_vec2().hypot() - out).abs() < 1e-9, "{:?}", v.p);
+        }
+    }
+
+    #[test]
+    fn a_hole_exactly_the_kerf_wide_collapses() {
+        // Radius 0.05 mm under a 0.1 mm kerf: nothing is left to cut.
+        let c = Contour::circle(Point::new(0.0, 0.0), 0.05).reversed();
+        assert_eq!(
+            offset_right(&c, 0.05),
+            Err(OffsetError::Collapses { radius_mm: 0.05 })
+        );
+        let just = Contour::circle(Point::new(0.0, 0.0), 0.0501).reversed();
+        let o = offset_right(&just, 0.05).unwrap();
+        let r = (o.area_mm2() / std::f64::consts::PI).sqrt();
+        assert!((r - 0.0001).abs() < 1e-9, "{r}");
+    }
+
+    #[test]
     fn tiny_hole_collapses() {
         let c = Contour::circle(Point::new(0.0, 0.0), 0.04).reversed();
         assert!(matches!(
