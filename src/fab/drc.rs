@@ -96,9 +96,10 @@ fn narrowest(c: &Contour) -> Option<(f64, Point)> {
         pts.extend((0..steps).map(|i| a.lerp(b, i as f64 / steps as f64)));
     }
     let n = pts.len();
-    // A contour of no points, or one whose points a degenerate arc left
-    // undefined, has no width to measure (the tree cannot order NaN).
-    if n < 3 || pts.iter().any(|p| !p.is_finite()) {
+    // A contour whose points a degenerate arc left undefined has no width
+    // to measure (the tree cannot order NaN). One of fewer than three
+    // points has none either: no segment is across from any point.
+    if pts.iter().any(|p| !p.is_finite()) {
         return None;
     }
     let mut s = vec![0.0; n + 1];

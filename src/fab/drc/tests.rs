@@ -449,3 +449,16 @@ fn a_slit_is_measured_at_its_width_wherever_the_contour_starts() {
     assert_eq!(r.len(), 1, "{r:?}");
     assert!(r[0].1.contains("is 0.350 mm across"), "{}", r[0].1);
 }
+
+#[test]
+fn a_contour_of_undefined_or_too_few_points_has_no_width() {
+    let p = |x, y| Point::new(x, y);
+    let undefined = [p(0.0, 0.0), p(20.0, 0.0), p(f64::NAN, 5.0), p(0.0, 10.0)];
+    assert_eq!(narrowest(&Contour::polygon(&undefined)), None);
+    for few in [&[p(1.0, 1.0)][..], &[p(0.0, 0.0), p(0.5, 0.0)][..]] {
+        assert_eq!(narrowest(&Contour::polygon(few)), None, "{few:?}");
+    }
+    // Three points 1 mm apart or less: no side is across from a corner.
+    let sliver = [p(0.0, 0.0), p(1.0, 0.0), p(0.5, 0.001)];
+    assert_eq!(narrowest(&Contour::polygon(&sliver)), None);
+}
