@@ -54,6 +54,7 @@ fn the_window_is_the_papers() {
     // h + |w_snap| = 3.01 mm needs 0.843 N of leftover force, more than N.
     let st = b.prediction.stall.as_ref().unwrap();
     assert!((st.geometric_slack_mm - 3.01).abs() < 1e-9);
+    assert!((st.geometric_reset_force_n - 0.28 * 3.01).abs() < 1e-9);
     assert!(st.geometric_reset_force_n > b.inputs.halves[0].n_n);
     // The reset fraction is calibrated on the constants fitted to the two
     // measured periods: they stall at 0.635 A.
