@@ -462,3 +462,27 @@ fn a_contour_of_undefined_or_too_few_points_has_no_width() {
     let sliver = [p(0.0, 0.0), p(1.0, 0.0), p(0.5, 0.001)];
     assert_eq!(narrowest(&Contour::polygon(&sliver)), None);
 }
+
+#[test]
+fn a_point_above_the_first_edge_is_measured_against_it() {
+    // A V notch from the top of a 20 mm square whose tip stops 0.3 mm
+    // above the bottom edge, right over the contour's first segment: the
+    // narrowest width is that 0.3 mm, at the tip.
+    let pts = [
+        (10.0, 0.0),
+        (11.0, 0.0),
+        (20.0, 0.0),
+        (20.0, 20.0),
+        (15.0, 20.0),
+        (10.5, 0.3),
+        (6.0, 20.0),
+        (0.0, 20.0),
+        (0.0, 0.0),
+    ]
+    .map(|(x, y)| Point::new(x, y));
+    let c = Contour::polygon(&pts);
+    let (w, at) = narrowest(&c).unwrap();
+    assert!((w - 0.3).abs() < 1e-9, "{w}");
+    assert!(at.distance(Point::new(10.5, 0.3)) < 1e-9, "{at:?}");
+    assert_eq!(narrowest(&c), narrowest_all_pairs(&c));
+}
