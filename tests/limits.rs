@@ -315,10 +315,14 @@ fn every_part_number_at_an_extreme_is_built_or_refused_never_a_panic() {
 fn below_the_threshold_the_reason_gives_the_steady_force_it_reaches() {
     // At 0.50 A the actuator settles where its Joule heat, rising with R,
     // equals its loss: θ = I²R / (λ − I²Rα), a force c_T·θ short of N.
-    let b = reference(&["supply.current_a=0.50"]);
+    let b = reference(&["supply.current_a=0.50", "actuator.alpha_per_c=0.002"]);
     let a = &b.inputs.actuators[0];
     let p0_w = 0.25 * a.r_ohm;
     let theta_c = p0_w / (a.lambda_w_per_c - p0_w * a.alpha_per_c);
+    assert!(
+        (theta_c - 0.95 / (0.0231 - 0.0019)).abs() < 1e-9,
+        "{theta_c}"
+    );
     let steady_n = a.c_t_n_per_c * theta_c;
     assert!(steady_n < b.inputs.halves[0].n_n, "{steady_n}");
     let r = &b.prediction.reasons;
