@@ -190,3 +190,41 @@ fn groups_of_two_and_three_paths_cannot_be_shortened_by_one_move() {
     }
     assert!(improved[2] > 10 && improved[3] > 10, "{improved:?}");
 }
+
+#[test]
+fn scattered_parts_keep_their_holes_first_and_never_lose_to_the_greedy_tour() {
+    // Parts (a square with two holes) at random places: whichever way
+    // round the tour runs each part, every hole is cut before the outline
+    // around it and the travel is no longer than the nearest-neighbour
+    // tour's, nor shorter than the spanning-tree bound.
+    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
+    let mut next = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for parts in [3, 4, 6] {
+        for _ in 0..40 {
+            let mut items = Vec::new();
+            for _ in 0..parts {
+                let (x, y) = (300.0 * next(), 300.0 * next());
+                items.push(item(
+                    FabPath::closed(Contour::rect(x, y, 20.0, 20.0)),
+                    Layer::CutOuter,
+                ));
+                for h in [3.0, 14.0] {
+                    let hy = y + 2.0 + 15.0 * next();
+                    items.push(item(
+                        FabPath::closed(Contour::rect(x + h, hy, 3.0, 2.0)),
+                        Layer::CutInner,
+                    ));
+                }
+            }
+            let o = order(items, &[], Point::new(150.0, 150.0), false);
+            assert_eq!(o.precedence_violations, 0);
+            assert!(o.travel_mm <= o.greedy_mm + 1e-9);
+            assert!(o.lower_bound_mm <= o.travel_mm + 1e-9);
+        }
+    }
+}
