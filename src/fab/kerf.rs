@@ -247,6 +247,30 @@ mod tests {
     }
 
     #[test]
+    fn an_arc_meeting_a_line_at_a_corner_goes_through_the_polygon_offset() {
+        // A 10 × 10 square whose top bulges up in a shallow arc: the arc
+        // meets the sides at a corner, which has no exact offset, so the
+        // whole outline is offset as a polygon (no arcs left).
+        let v = |x, y, b| Vertex {
+            p: Point::new(x, y),
+            bulge: b,
+        };
+        let c = Contour {
+            vertices: vec![
+                v(0.0, 0.0, 0.0),
+                v(10.0, 0.0, 0.0),
+                v(10.0, 10.0, 0.3),
+                v(0.0, 10.0, 0.0),
+            ],
+        };
+        let o = offset_right(&c, 0.1).unwrap();
+        assert_eq!(o, polygon(&c, 0.1).unwrap());
+        assert!(o.vertices.iter().all(|v| v.bulge == 0.0));
+        let grow = o.area_mm2() - c.area_mm2();
+        assert!((grow - c.perimeter_mm() * 0.1).abs() < 0.05, "{grow}");
+    }
+
+    #[test]
     fn tiny_hole_collapses() {
         let c = Contour::circle(Point::new(0.0, 0.0), 0.04).reversed();
         assert!(matches!(
