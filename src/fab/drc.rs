@@ -69,10 +69,10 @@ fn self_intersection(c: &Contour) -> Option<Point> {
     let n = pts.len();
     for i in 0..n {
         let (a, b) = (pts[i], pts[(i + 1) % n]);
+        // Neighbours along the contour share an end, which never counts
+        // as a crossing (seg_intersect wants both parameters inside), so
+        // the first and last segments need no exception.
         for j in i + 2..n {
-            if i == 0 && j == n - 1 {
-                continue;
-            }
             if let Some(p) = seg_intersect(a, b, pts[j], pts[(j + 1) % n]) {
                 return Some(p);
             }
@@ -96,9 +96,10 @@ fn narrowest(c: &Contour) -> Option<(f64, Point)> {
         pts.extend((0..steps).map(|i| a.lerp(b, i as f64 / steps as f64)));
     }
     let n = pts.len();
-    // A contour of no points, or one whose points a degenerate arc left
-    // undefined, has no width to measure (the tree cannot order NaN).
-    if n < 3 || pts.iter().any(|p| !p.is_finite()) {
+    // A contour whose points a degenerate arc left undefined has no width
+    // to measure (the tree cannot order NaN). One of fewer than three
+    // points has none either: no segment is across from any point.
+    if pts.iter().any(|p| !p.is_finite()) {
         return None;
     }
     let mut s = vec![0.0; n + 1];

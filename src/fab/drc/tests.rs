@@ -65,7 +65,36 @@ fn a_notch_leaves_its_neck_width() {
 
 #[test]
 fn a_contour_crossing_itself_through_its_closing_segment_is_found() {
-    // The last segment (back to the start) crosses the second one.
+    // A square with a tail: the closing segment, from (0, 10) back to the
+    // start at (5, −5), crosses the bottom edge at (10/3, 0). With points
+    // along the tail, the bottom edge is the sixth segment of nine.
+    let tail = [(5.0, -5.0), (0.0, 0.0)];
+    let long_tail = [
+        (5.0, -5.0),
+        (4.0, -4.0),
+        (3.0, -3.0),
+        (2.0, -2.0),
+        (1.0, -1.0),
+        (0.0, 0.0),
+    ];
+    for t in [&tail[..], &long_tail[..]] {
+        let pts: Vec<Point> = t
+            .iter()
+            .chain(&[(10.0, 0.0), (10.0, 10.0), (0.0, 10.0)])
+            .map(|&(x, y)| Point::new(x, y))
+            .collect();
+        let p = self_intersection(&Contour::polygon(&pts)).expect("crossing");
+        assert!(
+            (p.x - 10.0 / 3.0).abs() < 1e-9 && p.y.abs() < 1e-9,
+            "{} points: {p:?}",
+            pts.len()
+        );
+    }
+}
+
+#[test]
+fn a_contour_crossing_itself_is_found_and_a_square_is_not() {
+    // The third segment crosses the first.
     let pts = [(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)].map(|(x, y)| Point::new(x, y));
     let p = self_intersection(&Contour::polygon(&pts)).expect("crossing");
     assert!(
@@ -285,4 +314,175 @@ fn the_width_search_agrees_with_the_all_pairs_scan_on_stars() {
         let c = Contour::polygon(&pts);
         assert_eq!(narrowest(&c), narrowest_all_pairs(&c), "{k} spikes");
     }
+}
+
+#[test]
+fn a_strip_exactly_the_minimum_wide_passes_and_a_hair_narrower_fails() {
+    let profile = Profile {
+        min_feature_mm: 0.5,
+        ..Profile::default()
+    };
+    let on = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 0.5))]);
+    assert!(
+        rules(&on, &profile).is_empty(),
+        "{:?}",
+        rules(&on, &profile)
+    );
+    let past = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 0.499))]);
+    let r = rules(&past, &profile);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::NarrowFeature);
+    assert!(r[0].1.contains("is 0.499 mm across"), "{}", r[0].1);
+}
+
+#[test]
+fn a_hole_as_wide_as_the_kerf_cannot_be_cut_and_one_a_hair_wider_can() {
+    // A 1.0 mm hole: the beam would burn the whole of it.
+    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+    s.holes.push(Hole {
+        part: "p".into(),
+        name: "h".into(),
+        face: 0,
+        contour: Contour::circle(Point::new(10.0, 10.0), 0.5),
+    });
+    let kerf = |k: f64| {
+        rules(
+            &s,
+            &Profile {
+                kerf_mm: k,
+                ..Profile::default()
+            },
+        )
+    };
+    let r = kerf(1.0);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::Kerf);
+    assert!(r[0].1.contains("is 1.000 mm across"), "{}", r[0].1);
+    assert!(kerf(0.999).is_empty(), "{:?}", kerf(0.999));
+}
+
+#[test]
+fn a_bridge_exactly_the_minimum_wide_is_no_warning() {
+    // A 2 mm hole 0.5 mm from the face's left edge.
+    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+    s.holes.push(Hole {
+        part: "p".into(),
+        name: "h".into(),
+        face: 0,
+        contour: Contour::circle(Point::new(1.5, 10.0), 1.0),
+    });
+    let min = |m: f64| {
+        rules(
+            &s,
+            &Profile {
+                min_feature_mm: m,
+                ..Profile::default()
+            },
+        )
+    };
+    assert!(min(0.5).is_empty(), "{:?}", min(0.5));
+    let r = min(0.501);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::ThinBridge);
+    assert!(r[0].1.contains("only 0.500 mm of film"), "{}", r[0].1);
+}
+
+#[test]
+fn a_fold_end_within_a_micrometre_of_the_edge_is_on_it() {
+    let mut s = sheet(vec![
+        face("a", Contour::rect(0.0, 0.0, 10.0, 10.0)),
+        face("b", Contour::rect(10.0, 0.0, 10.0, 10.0)),
+    ]);
+    s.folds.push(Fold {
+        a: Point::new(10.0, 0.0),
+        b: Point::new(10.0, 10.0 - 0.5e-6),
+        angle_deg: 90.0,
+        faces: [0, 1],
+        part: "p".into(),
+    });
+    assert!(rules(&s, &Profile::default()).is_empty());
+    s.folds[0].b = Point::new(10.0, 10.0 - 2e-6);
+    let r = rules(&s, &Profile::default());
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::FoldEnd);
+    // The fold's other end sits on another fold: no finding there either.
+    s.folds[0].b = Point::new(10.0, 10.0);
+    s.folds[0].a = Point::new(10.0, 5.0);
+    s.folds.push(Fold {
+        a: Point::new(0.0, 5.0),
+        b: Point::new(20.0, 5.0),
+        angle_deg: 90.0,
+        faces: [0, 1],
+        part: "p".into(),
+    });
+    assert!(rules(&s, &Profile::default()).is_empty());
+}
+
+#[test]
+fn a_slit_is_measured_at_its_width_wherever_the_contour_starts() {
+    // A 30 × 10 strip with a 0.35 mm slit cut 8 mm in from the bottom:
+    // the width is the slit's, at the slit, from any starting vertex.
+    let corners = [
+        (0.0, 0.0),
+        (14.825, 0.0),
+        (14.825, 8.0),
+        (15.175, 8.0),
+        (15.175, 0.0),
+        (30.0, 0.0),
+        (30.0, 10.0),
+        (0.0, 10.0),
+    ]
+    .map(|(x, y)| Point::new(x, y));
+    for r in 0..corners.len() {
+        let mut pts = corners.to_vec();
+        pts.rotate_left(r);
+        let (w, at) = narrowest(&Contour::polygon(&pts)).unwrap();
+        assert!((w - 0.35).abs() < 1e-9, "start {r}: {w}");
+        assert!(
+            (at.x - 15.0).abs() <= 0.18 && at.y <= 8.0,
+            "start {r}: {at:?}"
+        );
+    }
+    // And the check names it under the blade profile's 0.8 mm minimum.
+    let s = sheet(vec![face("a", Contour::polygon(&corners))]);
+    let r = rules(&s, &Profile::built_in("blade").unwrap());
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert!(r[0].1.contains("is 0.350 mm across"), "{}", r[0].1);
+}
+
+#[test]
+fn a_contour_of_undefined_or_too_few_points_has_no_width() {
+    let p = |x, y| Point::new(x, y);
+    let undefined = [p(0.0, 0.0), p(20.0, 0.0), p(f64::NAN, 5.0), p(0.0, 10.0)];
+    assert_eq!(narrowest(&Contour::polygon(&undefined)), None);
+    for few in [&[p(1.0, 1.0)][..], &[p(0.0, 0.0), p(0.5, 0.0)][..]] {
+        assert_eq!(narrowest(&Contour::polygon(few)), None, "{few:?}");
+    }
+    // Three points 1 mm apart or less: no side is across from a corner.
+    let sliver = [p(0.0, 0.0), p(1.0, 0.0), p(0.5, 0.001)];
+    assert_eq!(narrowest(&Contour::polygon(&sliver)), None);
+}
+
+#[test]
+fn a_point_above_the_first_edge_is_measured_against_it() {
+    // A V notch from the top of a 20 mm square whose tip stops 0.3 mm
+    // above the bottom edge, right over the contour's first segment: the
+    // narrowest width is that 0.3 mm, at the tip.
+    let pts = [
+        (10.0, 0.0),
+        (11.0, 0.0),
+        (20.0, 0.0),
+        (20.0, 20.0),
+        (15.0, 20.0),
+        (10.5, 0.3),
+        (6.0, 20.0),
+        (0.0, 20.0),
+        (0.0, 0.0),
+    ]
+    .map(|(x, y)| Point::new(x, y));
+    let c = Contour::polygon(&pts);
+    let (w, at) = narrowest(&c).unwrap();
+    assert!((w - 0.3).abs() < 1e-9, "{w}");
+    assert!(at.distance(Point::new(10.5, 0.3)) < 1e-9, "{at:?}");
+    assert_eq!(narrowest(&c), narrowest_all_pairs(&c));
 }
