@@ -115,13 +115,25 @@ fn beam_not_precompressed_is_not_bistable() {
         .reasons
         .iter()
         .any(|r| r.contains("not bistable")));
-    // No current can make it work: no threshold, no window.
-    assert_eq!(
-        b.prediction.limit,
-        Some(cutfold::model::Reason::NotBistable)
-    );
-    assert_eq!(b.prediction.i_min_a, None);
-    assert_eq!(b.prediction.window_a, None);
+    // No current can make it work: no threshold, no window, even with
+    // measured snap values that would need a positive force.
+    for sets in [
+        &["parts.frame.flat_length_mm=40.0"][..],
+        &[
+            "parts.frame.flat_length_mm=40.0",
+            "beam.w_rise_mm=-2.12",
+            "beam.w_snap_mm=-0.89",
+            "beam.f_snap_n=0.42",
+        ][..],
+    ] {
+        let p = reference(sets).prediction;
+        assert_eq!(
+            p.limit,
+            Some(cutfold::model::Reason::NotBistable),
+            "{sets:?}"
+        );
+        assert_eq!((p.i_min_a, p.window_a), (None, None), "{sets:?}");
+    }
 }
 
 #[test]
