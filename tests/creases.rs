@@ -100,8 +100,14 @@ fn fold_svg_and_dxf_agree_on_every_crease_of_every_template() {
             match (assign, hit) {
                 ("B", _) => {}
                 ("F", None) => {}
+                // A 0° connector: drawn on the valley layer (scored, so it
+                // can flex), flat in the folded state, so F in FOLD.
                 ("F", Some(((_, _, ang), l))) => {
-                    panic!("{path}: edge {k} is F in FOLD but drawn {l} ({ang}°) in SVG/DXF")
+                    assert!(
+                        *ang == 0.0 && *l == "V",
+                        "{path}: edge {k} is F in FOLD but drawn {l} ({ang}°) in SVG/DXF"
+                    );
+                    creases += 1;
                 }
                 (x, Some(((_, _, ang), l))) => {
                     creases += 1;

@@ -285,8 +285,11 @@ pub fn to_string(built: &Built) -> Result<String, Error> {
         let (assign, angle) = if count == 1 {
             ("B", 0.0)
         } else {
-            // The assignment is the crease's layer, as SVG and DXF draw it.
+            // The assignment is the crease's layer, as SVG and DXF draw it,
+            // except that a crease the folded state leaves flat (a 0°
+            // connector) is F: the FOLD spec gives a valley a positive angle.
             match fold_of(coords[a], coords[b]) {
+                Some(f) if f.angle_deg == 0.0 => ("F", 0.0),
                 Some(f) if f.layer() == crate::sheet::Layer::FoldMountain => ("M", f.angle_deg),
                 Some(f) => ("V", f.angle_deg),
                 None => ("F", 0.0),
