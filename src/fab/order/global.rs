@@ -216,35 +216,21 @@ impl Planner<'_> {
         }
         // A reversed run must hold no pair inside it.
         let rev_ok = self.may_reverse(seq, pos, i, last, prec, node);
-        let mut best: Option<(f64, usize, bool)> = None;
-        for &v in nbrs[node(&seq[i])]
+        let near = nbrs[node(&seq[i])]
             .iter()
             .chain(nbrs[node(&seq[last])].iter())
-        {
-            let p = pos[v];
-            for q in [p, p + 1] {
-                if q >= i && q <= last + 1 {
-                    continue;
-                }
-                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
-                let to_b = |from: Point| match seq.get(q) {
-                    Some(u) => from.distance(self.entry(u)),
-                    None => end.cost(from),
-                };
-                let base = to_b(a);
-                let fwd = a.distance(ei) + to_b(xl) - base;
-                let rev = a.distance(xl) + to_b(ei) - base;
-                for (cost, r) in [(fwd, false), (rev, true)] {
-                    if (!r || rev_ok)
-                        && gain - cost > GAIN_MM
-                        && best.is_none_or(|(c, _, _)| cost < c)
-                        && self.may_move(seq, pos, i, last, q, prec, node)
-                    {
-                        best = Some((cost, q, r));
-                    }
-                }
-            }
-        }
+            .copied();
+        let best = self.best_insertion(
+            seq,
+            pos,
+            near,
+            (i, last),
+            head,
+            &end,
+            (ei, xl),
+            gain,
+            |q, r| (!r || rev_ok) && self.may_move(seq, pos, i, last, q, prec, node),
+        );
         let Some((_, q, rev)) = best else {
             return false;
         };

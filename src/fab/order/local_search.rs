@@ -137,6 +137,55 @@ impl Planner<'_> {
         }
     }
 
+    /// The cheapest place to move the run seq[i..=last] (entered at `ei`,
+    /// left at `xl`, saving `gain` mm where it is) next to one of the
+    /// units `near`, if the move saves more than [`GAIN_MM`]: (added cost
+    /// mm, insertion index q, reversed). A reversed run enters at the last
+    /// unit's exit and leaves at the first unit's entry (open paths flip;
+    /// closed ones keep their vertex). `allowed(q, reversed)` may refuse a
+    /// place (the precedence of a joined tour).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn best_insertion(
+        &self,
+        seq: &[Unit],
+        pos: &[usize],
+        near: impl Iterator<Item = usize>,
+        (i, last): (usize, usize),
+        head: Point,
+        end: &End,
+        (ei, xl): (Point, Point),
+        gain: f64,
+        allowed: impl Fn(usize, bool) -> bool,
+    ) -> Option<(f64, usize, bool)> {
+        let mut best: Option<(f64, usize, bool)> = None;
+        for v in near {
+            let p = pos[v];
+            // Insert between positions q-1 and q (q in 0..=n), outside the run.
+            for q in [p, p + 1] {
+                if q >= i && q <= last + 1 {
+                    continue;
+                }
+                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
+                let to_b = |from: Point| match seq.get(q) {
+                    Some(u) => from.distance(self.entry(u)),
+                    None => end.cost(from),
+                };
+                let base = to_b(a);
+                let fwd = a.distance(ei) + to_b(xl) - base;
+                let rev = a.distance(xl) + to_b(ei) - base;
+                for (cost, r) in [(fwd, false), (rev, true)] {
+                    if gain - cost > GAIN_MM
+                        && best.is_none_or(|(c, _, _)| cost < c)
+                        && allowed(q, r)
+                    {
+                        best = Some((cost, q, r));
+                    }
+                }
+            }
+        }
+        best
+    }
+
     /// Tries to move seq[i..i+len] next to a neighbour; returns whether it
     /// moved.
     #[allow(clippy::too_many_arguments)]
@@ -159,31 +208,18 @@ impl Planner<'_> {
         if gain <= GAIN_MM {
             return false;
         }
-        // Reversed run: enters at the last unit's exit, leaves at the first
-        // unit's entry (open paths flip; closed ones keep their vertex).
-        let mut best: Option<(f64, usize, bool)> = None;
-        for &v in nbrs[ids[i]].iter().chain(nbrs[ids[last]].iter()) {
-            let p = pos[v];
-            // Insert between positions q-1 and q (q in 0..=n), outside the run.
-            for q in [p, p + 1] {
-                if q >= i && q <= last + 1 {
-                    continue;
-                }
-                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
-                let to_b = |from: Point| match seq.get(q) {
-                    Some(u) => from.distance(self.entry(u)),
-                    None => end.cost(from),
-                };
-                let base = to_b(a);
-                let fwd = a.distance(ei) + to_b(xl) - base;
-                let rev = a.distance(xl) + to_b(ei) - base;
-                for (cost, r) in [(fwd, false), (rev, true)] {
-                    if gain - cost > GAIN_MM && best.is_none_or(|(c, _, _)| cost < c) {
-                        best = Some((cost, q, r));
-                    }
-                }
-            }
-        }
+        let near = nbrs[ids[i]].iter().chain(nbrs[ids[last]].iter()).copied();
+        let best = self.best_insertion(
+            seq,
+            pos,
+            near,
+            (i, last),
+            head,
+            end,
+            (ei, xl),
+            gain,
+            |_, _| true,
+        );
         let Some((_, q, rev)) = best else {
             return false;
         };
