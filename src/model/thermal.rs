@@ -251,14 +251,16 @@ pub fn steady_halves_s(a: &Half, b: &Half, snap_s: f64) -> Option<(f64, f64)> {
     let round = |t: f64| -> Option<f64> { g(a, g(b, t)?) };
     let h = |t: f64| round(t).map_or(f64::NAN, |r| r - t);
     let lo = t_max * 1e-9;
-    if h(lo).is_nan() || h(lo) <= 0.0 {
+    let h_lo = h(lo);
+    if h_lo.is_nan() || h_lo <= 0.0 {
         return None;
     }
-    if h(t_max) >= 0.0 {
+    let h_hi = h(t_max);
+    if h_hi >= 0.0 {
         // Fully cooled: each pull is a pull from ambient.
         return Some((t_max, g(b, t_max)?));
     }
-    let ta = root(lo, t_max, h)?;
+    let ta = root_known(lo, h_lo, t_max, h_hi, h)?;
     let tb = g(b, ta)?;
     (ta > 1e-9 && tb > 1e-9).then_some((ta, tb))
 }
@@ -302,12 +304,71 @@ impl roots::Convergency<f64> for Tol {
 /// Brent's method (the roots crate) on a bracket `[lo, hi]` whose ends
 /// have opposite signs.
 pub fn root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
+    root_with(Memo::new(f), lo, hi)
+}
+
+/// [`root`] when `f(lo) = f_lo` and `f(hi) = f_hi` are already known (the
+/// caller tested the bracket): those are not evaluated again.
+pub fn root_known(
+    lo: f64,
+    f_lo: f64,
+    hi: f64,
+    f_hi: f64,
+    f: impl Fn(f64) -> f64,
+) -> Option<f64> {
+    let mut memo = Memo::new(f);
+    memo.remember(lo, f_lo);
+    memo.remember(hi, f_hi);
+    root_with(memo, lo, hi)
+}
+
+fn root_with<F: Fn(f64) -> f64>(mut memo: Memo<F>, lo: f64, hi: f64) -> Option<f64> {
     let mut tol = Tol {
         scale: lo.abs().max(hi.abs()).max(1e-300),
     };
-    roots::find_root_brent(lo, hi, f, &mut tol)
+    roots::find_root_brent(lo, hi, |x| memo.call(x), &mut tol)
         .ok()
         .filter(|x| x.is_finite())
+}
+
+/// The last few values of a pure function. The roots crate's Brent step
+/// evaluates the kept bracket end again every iteration (and both ends at
+/// the start); answering those from here halves the evaluations of the
+/// model's root (a sweep spends most of its time there) and gives the same
+/// bits, since `f` is deterministic.
+struct Memo<F> {
+    f: F,
+    /// (argument bits, value), the newest at `next - 1`.
+    seen: [(u64, f64); 4],
+    filled: usize,
+    next: usize,
+}
+
+impl<F: Fn(f64) -> f64> Memo<F> {
+    fn new(f: F) -> Self {
+        Memo {
+            f,
+            seen: [(0, 0.0); 4],
+            filled: 0,
+            next: 0,
+        }
+    }
+
+    fn remember(&mut self, x: f64, y: f64) {
+        self.seen[self.next] = (x.to_bits(), y);
+        self.next = (self.next + 1) % self.seen.len();
+        self.filled = (self.filled + 1).min(self.seen.len());
+    }
+
+    fn call(&mut self, x: f64) -> f64 {
+        let bits = x.to_bits();
+        if let Some(&(_, y)) = self.seen[..self.filled].iter().find(|(b, _)| *b == bits) {
+            return y;
+        }
+        let y = (self.f)(x);
+        self.remember(x, y);
+        y
+    }
 }
 
 #[cfg(test)]
@@ -342,8 +403,9 @@ mod tests {
             }
         };
         assert_eq!(root(0.0, 1.0, f), None);
-        // Two evaluations per iteration, and the bracket's ends.
-        assert!((400..=410).contains(&calls.get()), "{} calls", calls.get());
+        // At most one new evaluation per iteration (the bracket's kept end
+        // is remembered), and the bracket's ends.
+        assert!((1..=202).contains(&calls.get()), "{} calls", calls.get());
         // A step inside the bracket is found by halving, well within it.
         calls.set(0);
         let step = |x: f64| {
