@@ -7,8 +7,11 @@ pub use crate::finding::{Finding, Rule, Severity};
 use crate::geom::{point_segment_distance, Contour};
 use crate::sheet::{EdgeKind, Sheet};
 use kurbo::Point;
-use rstar::primitives::{GeomWithData, Line};
-use rstar::RTree;
+use width::{hole_width, narrowest_below};
+#[cfg(test)]
+use width::{narrowest, SAMPLE_MM};
+
+mod width;
 
 /// The design-rule check found errors: the sheet must not be cut.
 #[derive(Clone, Debug, thiserror::Error)]
@@ -81,104 +84,9 @@ fn self_intersection(c: &Contour) -> Option<Point> {
     None
 }
 
-/// The narrowest feature of a contour (a slit, a neck, a thin slot) and
-/// where: the smallest distance between a vertex and a segment whose path
-/// along the contour is much longer than that distance (three times, plus
-/// a millimetre), so neighbouring points of a flattened arc do not count.
-fn narrowest(c: &Contour) -> Option<(f64, Point)> {
-    // Points at most 1 mm apart: a long strip whose only vertices are its
-    // corners is measured along its length, not just at its ends.
-    let flat = c.flatten(0.01);
-    let mut pts = Vec::with_capacity(flat.len());
-    for (k, &a) in flat.iter().enumerate() {
-        let b = flat[(k + 1) % flat.len()];
-        let steps = (a.distance(b) / SAMPLE_MM).ceil().max(1.0) as usize;
-        pts.extend((0..steps).map(|i| a.lerp(b, i as f64 / steps as f64)));
-    }
-    let n = pts.len();
-    // A contour whose points a degenerate arc left undefined has no width
-    // to measure (the tree cannot order NaN). One of fewer than three
-    // points has none either: no segment is across from any point.
-    if pts.iter().any(|p| !p.is_finite()) {
-        return None;
-    }
-    let mut s = vec![0.0; n + 1];
-    for i in 0..n {
-        s[i + 1] = s[i] + pts[i].distance(pts[(i + 1) % n]);
-    }
-    let total = s[n];
-    // The segments in an R-tree: each point only looks at segments nearer
-    // than the narrowest width found so far, not at all n of them (the
-    // boxed frame's outline has some 1,500 samples; the all-pairs scan
-    // was most of the design-rule check's time).
-    type Seg = GeomWithData<Line<[f64; 2]>, usize>;
-    let segs: Vec<Seg> = (0..n)
-        .filter(|&j| pts[j] != pts[(j + 1) % n])
-        .map(|j| {
-            let (a, b) = (pts[j], pts[(j + 1) % n]);
-            GeomWithData::new(Line::new([a.x, a.y], [b.x, b.y]), j)
-        })
-        .collect();
-    let tree = RTree::bulk_load(segs);
-    // Width at p across segment j, if j is across the contour from p (not
-    // a neighbour along it): the distance, or None.
-    let across = |i: usize, p: Point, j: usize| -> Option<f64> {
-        let (a, b) = (pts[j], pts[(j + 1) % n]);
-        let ab = b - a;
-        let len2 = ab.hypot2();
-        let t = ((p - a).dot(ab) / len2).clamp(0.0, 1.0);
-        let d = p.distance(a + ab * t);
-        let along = (s[j] + t * len2.sqrt() - s[i]).abs();
-        (along.min(total - along) > 3.0 * d + 1.0).then_some(d)
-    };
-    let mut best: Option<(f64, Point)> = None;
-    for (i, &p) in pts.iter().enumerate() {
-        let q = [p.x, p.y];
-        let d = match best {
-            // Only segments that could beat the best so far (a hair of
-            // slack: the tree's distance is computed another way).
-            Some((b, _)) => tree
-                .locate_within_distance(q, (b + 1e-9) * (b + 1e-9))
-                .filter_map(|g| across(i, p, g.data))
-                .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.min(d)))),
-            // The first point: nearest first, until past the first width.
-            None => {
-                let mut m: Option<f64> = None;
-                for (g, d2) in tree.nearest_neighbor_iter_with_distance_2(q) {
-                    if m.is_some_and(|m| d2.sqrt() > m + 1e-9) {
-                        break;
-                    }
-                    if let Some(d) = across(i, p, g.data) {
-                        m = Some(m.map_or(d, |m| m.min(d)));
-                    }
-                }
-                m
-            }
-        };
-        if let Some(d) = d {
-            if best.is_none_or(|bst| d < bst.0) {
-                best = Some((d, p));
-            }
-        }
-    }
-    best
-}
-
-/// Spacing of the points a contour's width is measured at, mm.
-const SAMPLE_MM: f64 = 1.0;
-
-/// Minimum width of a hole (diameter of a circle, width of a slot), mm.
-fn hole_width(c: &Contour) -> f64 {
-    let segs: Vec<_> = c.segments().collect();
-    // Circles and slots: twice the smallest arc radius.
-    let arc_min = segs
-        .iter()
-        .filter_map(|s| s.arc_center_radius().map(|(_, r)| 2.0 * r))
-        .fold(f64::INFINITY, f64::min);
-    if arc_min.is_finite() && segs.iter().all(|s| !s.is_line() || s.length_mm() > 0.0) {
-        return arc_min.min(narrowest(c).map_or(f64::INFINITY, |n| n.0));
-    }
-    narrowest(c).map_or(0.0, |n| n.0)
+/// Whether two closed boxes share a point (touching counts).
+fn boxes_touch(a: kurbo::Rect, b: kurbo::Rect) -> bool {
+    a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1
 }
 
 /// Runs every rule on a sheet for a profile; `stock_mm` is the stock sheet
@@ -213,20 +121,18 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
                 message: "a cut contour crosses itself".into(),
             });
         }
-        if let Some((w, p)) = narrowest(&c) {
-            if w < profile.min_feature_mm {
-                let part = nearest_part(sheet, p);
-                out.push(Finding {
-                    severity: Severity::Error,
-                    rule: Rule::NarrowFeature,
-                    part,
-                    at_mm: pt(p),
-                    message: format!(
-                        "a feature of the outline is {w:.3} mm across, narrower than the {} profile's minimum {} mm",
-                        profile.name, profile.min_feature_mm
-                    ),
-                });
-            }
+        // Only a feature under the profile's minimum is reported.
+        if let Some((w, p)) = narrowest_below(&c, profile.min_feature_mm) {
+            out.push(Finding {
+                severity: Severity::Error,
+                rule: Rule::NarrowFeature,
+                part: nearest_part(sheet, p),
+                at_mm: pt(p),
+                message: format!(
+                    "a feature of the outline is {w:.3} mm across, narrower than the {} profile's minimum {} mm",
+                    profile.name, profile.min_feature_mm
+                ),
+            });
         }
     }
     if let Some(o) = crate::compose::first_overlap(&sheet.faces) {
@@ -298,9 +204,24 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
         .filter(|e| e.2 == EdgeKind::Boundary)
         .map(|e| (e.1.a, e.1.b))
         .collect();
+    // Each hole flattened once; a fold whose box misses the hole's box
+    // can neither cross it nor have its midpoint inside it.
+    let hole_pts: Vec<(Vec<Point>, kurbo::Rect)> = sheet
+        .holes
+        .iter()
+        .map(|h| {
+            (
+                h.contour.flatten(0.01),
+                h.contour.bounding_box().inflate(1e-6, 1e-6),
+            )
+        })
+        .collect();
     for (i, f) in sheet.folds.iter().enumerate() {
-        for h in &sheet.holes {
-            let pts = h.contour.flatten(0.01);
+        let fold_box = kurbo::Rect::from_points(f.a, f.b);
+        for (h, (pts, hole_box)) in sheet.holes.iter().zip(&hole_pts) {
+            if !boxes_touch(fold_box, *hole_box) {
+                continue;
+            }
             let crosses = (0..pts.len())
                 .any(|k| seg_intersect(f.a, f.b, pts[k], pts[(k + 1) % pts.len()]).is_some())
                 || h.contour.contains(f.a.midpoint(f.b));
@@ -368,8 +289,13 @@ pub fn check_all(
     profile: &Profile,
     stock_mm: Option<(f64, f64)>,
 ) -> (Option<super::Plan>, Vec<Finding>) {
-    let mut findings = check(sheet, profile, stock_mm);
-    match super::plan(sheet, profile) {
+    // The checks and the plan read the same sheet and nothing of each
+    // other: one on each core.
+    let (mut findings, plan) = rayon::join(
+        || check(sheet, profile, stock_mm),
+        || super::plan(sheet, profile),
+    );
+    match plan {
         Ok(plan) => {
             findings.extend(check_plan(&plan, profile));
             (Some(plan), findings)

@@ -290,6 +290,14 @@ fn the_width_search_agrees_with_the_all_pairs_scan_on_every_template_outline() {
         for c in contours {
             let (fast, slow) = (narrowest(&c), narrowest_all_pairs(&c));
             assert_eq!(fast, slow, "{name}: {c:?}");
+            for limit in BOUNDS_MM {
+                let under = slow.filter(|w| w.0 < limit);
+                assert_eq!(
+                    narrowest_below(&c, limit),
+                    under,
+                    "{name} under {limit}: {c:?}"
+                );
+            }
             n += 1;
         }
     }
@@ -312,9 +320,22 @@ fn the_width_search_agrees_with_the_all_pairs_scan_on_stars() {
             })
             .collect();
         let c = Contour::polygon(&pts);
-        assert_eq!(narrowest(&c), narrowest_all_pairs(&c), "{k} spikes");
+        let slow = narrowest_all_pairs(&c);
+        assert_eq!(narrowest(&c), slow, "{k} spikes");
+        for limit in BOUNDS_MM {
+            let under = slow.filter(|w| w.0 < limit);
+            assert_eq!(
+                narrowest_below(&c, limit),
+                under,
+                "{k} spikes under {limit}"
+            );
+        }
     }
 }
+
+/// Limits the bounded width search is checked at: profile minimums, the
+/// sample spacing, and wider than it (a grid cell of the limit's size).
+const BOUNDS_MM: [f64; 6] = [0.2, 0.3, 0.5, 1.0, 2.5, 7.0];
 
 #[test]
 fn a_strip_exactly_the_minimum_wide_passes_and_a_hair_narrower_fails() {
