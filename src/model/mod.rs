@@ -145,9 +145,22 @@ pub fn water_lambda_w_per_c() -> f64 {
 /// Resolves the model inputs of a design.
 #[must_use]
 pub fn resolve(design: &Design, derived: &DerivedGeometry) -> Inputs {
+    resolve_recording(design, derived, true)
+}
+
+/// [`resolve`] with `sources` left empty when `record` is false: the
+/// tolerance analysis resolves a thousand variants of one design and reads
+/// only the numbers.
+pub(crate) fn resolve_recording(
+    design: &Design,
+    derived: &DerivedGeometry,
+    record: bool,
+) -> Inputs {
     let mut sources = BTreeMap::new();
     let mut src = |k: &'static str, v: Cow<'static, str>| {
-        sources.insert(k, v);
+        if record {
+            sources.insert(k, v);
+        }
     };
     let env = &design.environment;
     let c_th_ref = match env.c_th_ws_per_c {

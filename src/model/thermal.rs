@@ -309,13 +309,7 @@ pub fn root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
 
 /// [`root`] when `f(lo) = f_lo` and `f(hi) = f_hi` are already known (the
 /// caller tested the bracket): those are not evaluated again.
-pub fn root_known(
-    lo: f64,
-    f_lo: f64,
-    hi: f64,
-    f_hi: f64,
-    f: impl Fn(f64) -> f64,
-) -> Option<f64> {
+pub fn root_known(lo: f64, f_lo: f64, hi: f64, f_hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
     let mut memo = Memo::new(f);
     memo.remember(lo, f_lo);
     memo.remember(hi, f_hi);

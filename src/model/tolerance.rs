@@ -12,10 +12,11 @@
 //! Sensitivities are logarithmic derivatives d ln T / d ln x by central
 //! differences (±0.1 %), ranked by magnitude.
 
-use super::{predict_with, resolve, DerivedGeometry, Prediction};
+use super::{predict_with, resolve, resolve_recording, DerivedGeometry, Prediction, Reason};
 use crate::input::Design;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -97,24 +98,26 @@ fn model_design(design: &Design, derived: &DerivedGeometry) -> Design {
 }
 
 fn evaluate(base: &Design, derived: &DerivedGeometry, o: &Offsets) -> Option<f64> {
-    let p = predict_at(base, derived, o);
+    let p = predict_at(&mut base.clone(), base, derived, o);
     time_of(&p)
 }
 
-fn predict_at(base: &Design, derived: &DerivedGeometry, o: &Offsets) -> Prediction {
-    let mut d = base.clone();
+/// The prediction with the offsets `o` applied to `base`; `d` is scratch
+/// space (a copy of `base`, so no sample clones the design), every varied
+/// value in it set afresh from `base`.
+fn predict_at(d: &mut Design, base: &Design, derived: &DerivedGeometry, o: &Offsets) -> Prediction {
     let mut g = *derived;
     g.beam.flat_length_mm += o.flat_mm;
     g.beam.span_mm += o.span_mm;
     for k in 0..2 {
         g.actuator_length_mm[k] += o.actuator_mm[k];
     }
-    d.actuator.resistance_ohm *= 1.0 + o.r;
-    d.actuator.stiffness_n_per_mm *= 1.0 + o.k;
-    let env = &mut d.environment;
-    env.c_th_ws_per_c = env.c_th_ws_per_c.map(|v| v * (1.0 + o.c_th));
-    env.lambda_w_per_c = env.lambda_w_per_c.map(|v| v * (1.0 + o.lambda));
-    predict_with(&resolve(&d, &g), false)
+    d.actuator.resistance_ohm = base.actuator.resistance_ohm * (1.0 + o.r);
+    d.actuator.stiffness_n_per_mm = base.actuator.stiffness_n_per_mm * (1.0 + o.k);
+    let (env, base_env) = (&mut d.environment, &base.environment);
+    env.c_th_ws_per_c = base_env.c_th_ws_per_c.map(|v| v * (1.0 + o.c_th));
+    env.lambda_w_per_c = base_env.lambda_w_per_c.map(|v| v * (1.0 + o.lambda));
+    predict_with(&resolve_recording(d, &g, false), false)
 }
 
 /// Percentile `q` (0–1) of sorted values, linear between ranks.
@@ -131,11 +134,13 @@ pub fn analyse(design: &Design, derived: &DerivedGeometry) -> Analysis {
     let clamp = clamp_height_mm(design);
     let mut rng = ChaCha8Rng::seed_from_u64(tol.seed);
     let mut u = move |half: f64| half * (2.0 * rng.random::<f64>() - 1.0);
-    let mut times = Vec::with_capacity(tol.samples as usize);
-    let mut not_running = BTreeMap::new();
+    // The draws in stream order, then the samples on all cores (the
+    // results are gathered in draw order, so the band does not depend on
+    // the threads).
+    let mut draws = Vec::with_capacity(tol.samples as usize);
     for _ in 0..tol.samples {
         let fold = |d: f64| clamp * d.to_radians().sin();
-        let o = Offsets {
+        draws.push(Offsets {
             flat_mm: u(tol.cut_mm),
             span_mm: u(tol.cut_mm) + fold(u(tol.fold_deg)) + fold(u(tol.fold_deg)),
             actuator_mm: [u(tol.cut_mm), u(tol.cut_mm)],
@@ -143,9 +148,22 @@ pub fn analyse(design: &Design, derived: &DerivedGeometry) -> Analysis {
             k: u(tol.stiffness_rel),
             c_th: u(tol.c_th_rel),
             lambda: u(tol.lambda_rel),
-        };
-        let p = predict_at(&base, derived, &o);
-        match (time_of(&p), p.limit) {
+        });
+    }
+    let results: Vec<(Option<f64>, Option<Reason>)> = draws
+        .par_iter()
+        .map_init(
+            || base.clone(),
+            |d, o| {
+                let p = predict_at(d, &base, derived, o);
+                (time_of(&p), p.limit)
+            },
+        )
+        .collect();
+    let mut times = Vec::with_capacity(results.len());
+    let mut not_running = BTreeMap::new();
+    for (t, limit) in results {
+        match (t, limit) {
             (Some(t), _) => times.push(t),
             (None, r) => {
                 *not_running
