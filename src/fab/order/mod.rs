@@ -425,19 +425,13 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
             .collect();
         (out, t)
     };
-    let (greedy, greedy_mm) = run(false);
-    let (best, travel_mm) = run(true);
-    let (mut chosen, mut travel_mm) = if travel_mm <= greedy_mm {
-        (best, travel_mm)
-    } else {
-        (greedy, greedy_mm)
-    };
     // A second construction: nearest neighbour over every path at once
     // under the precedence, then the same moves over the joined tour;
     // the shorter tour is kept.
-    // Each switch cost on its own core; the first shortest is kept, so the
-    // result does not depend on the threads.
-    let joined: Vec<(f64, Vec<Unit>)> = {
+    // Every construction on the cores at once (the per-part tours beside
+    // the joined ones, each switch cost on its own); the first shortest is
+    // kept, so the result does not depend on the threads.
+    let joined = || -> Vec<(f64, Vec<Unit>)> {
         use rayon::prelude::*;
         SWITCH_MM
             .par_iter()
@@ -458,6 +452,13 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
                 (planner.travel(&seq, start, &free), seq)
             })
             .collect()
+    };
+    let (((greedy, greedy_mm), (best, travel_mm)), joined) =
+        rayon::join(|| rayon::join(|| run(false), || run(true)), joined);
+    let (mut chosen, mut travel_mm) = if travel_mm <= greedy_mm {
+        (best, travel_mm)
+    } else {
+        (greedy, greedy_mm)
     };
     for (t, seq) in joined {
         if t < travel_mm - GAIN_MM {
