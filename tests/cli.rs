@@ -180,6 +180,30 @@ fn non_number_in_set() {
 }
 
 #[test]
+fn a_join_is_set_by_its_index() {
+    // Moving one contact 3 mm along its edge breaks the mirror symmetry the
+    // two switches need: the check says so with the number.
+    let dir = tempfile::tempdir().unwrap();
+    let o = cutfold(&["check", "--set", "joins[0].offset_mm=3"], dir.path());
+    let out = String::from_utf8_lossy(&o.stdout).to_string();
+    assert_eq!(o.status.code(), Some(1), "{out}{}", stderr(&o));
+    assert!(
+        out.contains("[symmetry] contact_right") && out.contains("differ by 3.00 mm"),
+        "{out}"
+    );
+    fails_with(
+        &["--set", "joins[9].offset_mm=3"],
+        None,
+        &["`joins` has 2 entries (counted from 0)"],
+    );
+    fails_with(
+        &["--set", "joins[0].offset=3"],
+        None,
+        &["key `joins[0].offset`", "unknown field `offset`"],
+    );
+}
+
+#[test]
 fn missing_template_file() {
     fails_with(&["nothere.toml"], None, &["nothere.toml", "cannot read"]);
 }
