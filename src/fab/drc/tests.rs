@@ -507,3 +507,35 @@ fn a_point_above_the_first_edge_is_measured_against_it() {
     assert!(at.distance(Point::new(10.5, 0.3)) < 1e-9, "{at:?}");
     assert_eq!(narrowest(&c), narrowest_all_pairs(&c));
 }
+
+#[test]
+fn the_width_search_agrees_with_the_all_pairs_scan_from_every_start() {
+    // A strip with two notches, 5 mm then 4 mm of film left: the second,
+    // narrower neck must still be found once the first is the best so
+    // far. Each rotation of the vertex list starts the search at another
+    // corner, the notch floors among them (where the first sample is the
+    // narrowest spot).
+    let strip = [
+        (0.0, 0.0),
+        (100.0, 0.0),
+        (100.0, 20.0),
+        (72.0, 20.0),
+        (72.0, 4.0),
+        (68.0, 4.0),
+        (68.0, 20.0),
+        (32.0, 20.0),
+        (32.0, 5.0),
+        (28.0, 5.0),
+        (28.0, 20.0),
+        (0.0, 20.0),
+    ];
+    let pts: Vec<Point> = strip.iter().map(|&(x, y)| Point::new(x, y)).collect();
+    for k in 0..pts.len() {
+        let mut turned = pts.clone();
+        turned.rotate_left(k);
+        let c = Contour::polygon(&turned);
+        let (fast, slow) = (narrowest(&c), narrowest_all_pairs(&c));
+        assert_eq!(fast, slow, "start at {:?}", turned[0]);
+        assert!((fast.unwrap().0 - 4.0).abs() < 1e-9, "{fast:?}");
+    }
+}
