@@ -539,3 +539,41 @@ fn the_width_search_agrees_with_the_all_pairs_scan_from_every_start() {
         assert!((fast.unwrap().0 - 4.0).abs() < 1e-9, "{fast:?}");
     }
 }
+
+#[test]
+fn a_short_slot_is_as_wide_as_its_ends_and_a_speck_of_a_hole_is_too_narrow() {
+    // A slot 0.4 mm wide and 0.5 mm long is too short for a width across
+    // its sides (each side is near the other along the contour): its
+    // width is its ends' diameter. A 0.2 mm triangle has no width to
+    // measure at all, and is refused.
+    let hole = |contour: Contour| {
+        let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+        s.holes.push(Hole {
+            part: "p".into(),
+            name: "h".into(),
+            face: 0,
+            contour,
+        });
+        rules(
+            &s,
+            &Profile {
+                min_feature_mm: 0.5,
+                kerf_mm: 0.1,
+                ..Profile::default()
+            },
+        )
+    };
+    let slot = Contour::slot(Point::new(10.0, 10.0), Point::new(10.5, 10.0), 0.4);
+    let r = hole(slot);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::NarrowFeature);
+    assert!(r[0].1.contains("hole `h` is 0.400 mm across"), "{}", r[0].1);
+    let speck = Contour::polygon(&[
+        Point::new(10.0, 10.0),
+        Point::new(10.2, 10.0),
+        Point::new(10.1, 10.17),
+    ]);
+    let r = hole(speck);
+    assert_eq!(r.len(), 1, "{r:?}");
+    assert_eq!(r[0].0, Rule::NarrowFeature, "{r:?}");
+}
