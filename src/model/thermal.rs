@@ -309,13 +309,7 @@ pub fn root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
 
 /// [`root`] when `f(lo) = f_lo` and `f(hi) = f_hi` are already known (the
 /// caller tested the bracket): those are not evaluated again.
-pub fn root_known(
-    lo: f64,
-    f_lo: f64,
-    hi: f64,
-    f_hi: f64,
-    f: impl Fn(f64) -> f64,
-) -> Option<f64> {
+pub fn root_known(lo: f64, f_lo: f64, hi: f64, f_hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
     let mut memo = Memo::new(f);
     memo.remember(lo, f_lo);
     memo.remember(hi, f_hi);
@@ -490,5 +484,157 @@ mod tests {
         assert!((got - expect).abs() < 1e-9);
         // No steady state when 1/x >= 2.
         assert!(symmetric_leftover_half_s(0.4, a.tau_s(), a.tau_cool_s).is_none());
+    }
+
+    #[test]
+    fn the_quadrature_is_exact_for_a_quartic_and_meets_its_tolerance() {
+        // Simpson's panels with the Richardson step are Boole's rule: exact
+        // for a polynomial of degree 4, already at the first panel.
+        let quartic = simpson(&|x: f64| x.powi(4), 0.0, 1.0, 1e-6, 40);
+        assert!((quartic - 0.2).abs() < 1e-15, "{quartic}");
+        // √x has no bounded derivative at 0: the panels halve there until
+        // the tolerance holds over the whole interval.
+        let root_x = simpson(&f64::sqrt, 0.0, 1.0, 1e-6, 40);
+        assert!((root_x - 2.0 / 3.0).abs() < 1e-6, "{root_x}");
+        // With no tolerance the depth stops it: 10 halvings near 0.
+        let deep = simpson(&f64::sqrt, 0.0, 1.0, 0.0, 10);
+        assert!((deep - 2.0 / 3.0).abs() < 1e-6, "{deep}");
+    }
+
+    /// Time to heat from `from` to `to` by the midpoint rule on dt = dθ /
+    /// rate, 200 000 steps.
+    fn midpoint_time_s(a: &ActuatorConstants, law: &PowerLaw, from: f64, to: f64) -> f64 {
+        let n = 200_000;
+        let h = (to - from) / f64::from(n);
+        (0..n)
+            .map(|k| h / a.heating_rate(law, from + (f64::from(k) + 0.5) * h))
+            .sum()
+    }
+
+    #[test]
+    fn a_voltage_source_heats_with_the_power_of_its_divider() {
+        // 3 V behind 1.2 Ω into 3.8 Ω: 0.6 A, 1.368 W at constant R, the
+        // same pull as a 0.6 A current source.
+        let mut a = reference();
+        let n = 0.7644;
+        let law = PowerLaw::Divider {
+            voltage_v: 3.0,
+            series_ohm: 1.2,
+        };
+        assert!((a.power_w(&law, 0.0) - 1.368).abs() < 1e-12);
+        let divider = a.heat_time_s(&law, 0.0, a.theta_for_c(n)).unwrap();
+        let current = a.pull_from_ambient_s(n, 0.6).unwrap();
+        assert!((divider - current).abs() < 1e-9, "{divider} vs {current}");
+        // With α the current falls as R rises. The steady rise θs is where
+        // the heating rate crosses zero.
+        a.alpha_per_c = 2e-3;
+        let (mut lo, mut hi) = (0.0, 200.0);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if a.heating_rate(&law, mid) > 0.0 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let steady = lo;
+        assert!(steady > 50.0 && steady < 60.0, "{steady}");
+        let t = a.heat_time_s(&law, 0.5 * steady, 0.999 * steady).unwrap();
+        let m = midpoint_time_s(&a, &law, 0.5 * steady, 0.999 * steady);
+        assert!((t - m).abs() < 1e-6 * m, "{t} vs {m}");
+        // Just past the steady rise the pull never ends, from ambient or
+        // from warm.
+        assert_eq!(a.heat_time_s(&law, 0.0, 1.001 * steady), None);
+        assert_eq!(a.heat_time_s(&law, 0.5 * steady, 1.001 * steady), None);
+    }
+
+    #[test]
+    fn a_linear_law_at_and_past_the_loss_rate() {
+        let a = reference();
+        let lambda = a.lambda_w_per_c;
+        // Joule heat rising exactly as fast as the loss: the temperature
+        // rises linearly, C_th Δθ / P0.
+        let even = PowerLaw::Linear {
+            p0_w: 1.368,
+            p1_w_per_c: lambda,
+        };
+        let t = a.heat_time_s(&even, 10.0, 40.0).unwrap();
+        assert!((t - a.c_th_ws_per_c * 30.0 / 1.368).abs() < 1e-12, "{t}");
+        // With no power at ambient it never starts.
+        let none = PowerLaw::Linear {
+            p0_w: 0.0,
+            p1_w_per_c: lambda,
+        };
+        assert_eq!(a.heat_time_s(&none, 10.0, 40.0), None);
+        // Rising twice as fast as the loss it runs away: no steady rise,
+        // t = τ ln((P0/λ + to) / (P0/λ + from)).
+        let runaway = PowerLaw::Linear {
+            p0_w: 1.368,
+            p1_w_per_c: 2.0 * lambda,
+        };
+        let t = a.heat_time_s(&runaway, 10.0, 40.0).unwrap();
+        let q = 1.368 / lambda;
+        let want = a.tau_s() * ((q + 40.0) / (q + 10.0)).ln();
+        assert!((t - want).abs() < 1e-12, "{t} vs {want}");
+        // No time to heat from a temperature to itself.
+        assert_eq!(a.heat_time_s(&even, 40.0, 40.0), Some(0.0));
+    }
+
+    #[test]
+    fn no_pull_is_timed_for_a_snap_that_needs_no_force() {
+        let a = reference();
+        let law = a.current_law(0.6);
+        for n in [0.0, -0.1] {
+            assert_eq!(a.pull_from_ambient_s(n, 0.6), None, "{n}");
+            assert_eq!(a.pull_from_warm_s(&law, n, 1.0), None, "{n}");
+        }
+        assert_eq!(a.pull_from_ambient_s(0.7644, 0.0), None);
+        // Cooling to e⁻² of the threshold force takes two τ_c.
+        let two = a.cool_time_s((-2.0_f64).exp());
+        assert!((two - 2.0 * a.tau_cool_s).abs() < 1e-12, "{two}");
+        assert_eq!(a.cool_time_s(1.0), 0.0);
+    }
+
+    #[test]
+    fn with_snap_time_each_pull_starts_from_the_cooling_of_a_half_and_two_snaps() {
+        // Identical halves: heating from θ0 = θ* e^(−(T + 2s)/τ_c) to θ*
+        // takes T = τ ln((1/x − θ0/θ*) / (1/x − 1)).
+        let a = reference();
+        let (n, i, s) = (0.7644, 0.6, 0.05);
+        let half = Half {
+            actuator: &a,
+            law: a.current_law(i),
+            n_n: n,
+        };
+        let (t1, t2) = steady_halves_s(&half, &half, s).unwrap();
+        let inv_x = 1.0 / a.x(n, i);
+        let start = (-(t1 + 2.0 * s) / a.tau_cool_s).exp();
+        let want = a.tau_s() * ((inv_x - start) / (inv_x - 1.0)).ln();
+        assert!((t1 - want).abs() < 1e-9, "{t1} vs {want}");
+        assert!((t1 - t2).abs() < 1e-9);
+        let plain = steady_halves_s(&half, &half, 0.0).unwrap().0;
+        assert!(t1 > plain + 1e-3, "more cooling, longer pull: {t1} {plain}");
+        // Cooling a million times faster: every pull starts at ambient.
+        let mut fast = a;
+        fast.tau_cool_s = 1e-6;
+        let half = Half {
+            actuator: &fast,
+            law: fast.current_law(i),
+            n_n: n,
+        };
+        let eq2 = fast.pull_from_ambient_s(n, i).unwrap();
+        assert_eq!(steady_halves_s(&half, &half, 0.0), Some((eq2, eq2)));
+    }
+
+    #[test]
+    fn the_closed_form_has_no_steady_state_at_or_past_the_threshold() {
+        let a = reference();
+        for x in [0.0, 1.0, 1.5] {
+            assert_eq!(
+                symmetric_leftover_half_s(x, a.tau_s(), a.tau_cool_s),
+                None,
+                "{x}"
+            );
+        }
     }
 }
