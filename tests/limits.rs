@@ -433,3 +433,110 @@ fn each_snap_adds_its_duration_to_the_period() {
     let d = one.prediction.delay_s.unwrap() - plain_one.prediction.delay_s.unwrap();
     assert!((d - s).abs() < 1e-12, "{d}");
 }
+
+#[test]
+fn a_sweep_writes_each_verdict_as_its_code() {
+    use cutfold::input::Source;
+    use cutfold::study::{sweep, Study, Vary};
+    let st = Study::new(Source::reference(), Vec::new(), Vec::new()).unwrap();
+    let vary = [Vary::parse("supply.current_a=0.50:0.80:0.10").unwrap()];
+    let rows = sweep(&st, &vary, &|_| {}).unwrap();
+    let codes: Vec<Option<&str>> = rows.iter().map(|r| r.limit).collect();
+    let (bt, stall) = (Some("below-threshold"), Some("stall"));
+    assert_eq!(codes, [bt, None, stall, stall]);
+    // The codes of the two verdicts that need no heating.
+    assert_eq!(Reason::NotBistable.code(), "not-bistable");
+    assert_eq!(Reason::NoForce.code(), "no-force");
+}
+
+#[test]
+fn with_both_contacts_closed_the_current_splits_by_the_branch_resistances() {
+    use cutfold::model::limits::powers_both_w;
+    // Actuator 2 is 50 °C warmer: 3.8 Ω × (1 + 0.002 × 50) = 4.18 Ω, each
+    // in series with a 0.2 Ω contact. A current source's 0.6 A divides
+    // 4.38 : 4.0 between the branches.
+    let sets = ["actuator.alpha_per_c=0.002", "supply.contact_ohm=0.2"];
+    let b = reference(&sets);
+    let [p1, p2] = powers_both_w(&b.inputs, [0.0, 50.0]);
+    assert!((p1 - 0.373_719_949_191_449_1).abs() < 1e-12, "{p1}");
+    assert!((p2 - 0.342_855_189_933_983_06).abs() < 1e-12, "{p2}");
+    // A 3 V source behind 1 Ω drives 0.97066 A into the two branches in
+    // parallel (2.0907 Ω).
+    let v = reference(
+        &[
+            &sets[..],
+            &["supply.voltage_v=3.0", "supply.internal_ohm=1.0"],
+        ]
+        .concat(),
+    );
+    let [p1, p2] = powers_both_w(&v.inputs, [0.0, 50.0]);
+    assert!((p1 - 0.978_080_946_914_923_4).abs() < 1e-12, "{p1}");
+    assert!((p2 - 0.897_303_260_237_623_2).abs() < 1e-12, "{p2}");
+}
+
+#[test]
+fn the_reset_margin_is_the_smaller_of_the_two_halves() {
+    // The released actuator o cools from its threshold force N_o for the
+    // other's pull and one snap: N_o e^(−(T_k + s)/τ_c); its contact stays
+    // open while that is below f·N_o. Asymmetric halves, each way round.
+    let s = 0.05;
+    let snap = format!("model.snap_duration_s={s}");
+    let mut first_smaller = Vec::new();
+    for second in ["60", "80"] {
+        let len = format!("actuator.second_length_mm={second}");
+        let b = reference(&[&snap, &len]);
+        let p = &b.prediction;
+        assert_eq!(p.limit, None, "{second} mm");
+        let [t1, t2] = p.half_periods_s.unwrap();
+        let left = |o: usize, t: f64| {
+            let a = &b.inputs.actuators[o];
+            b.inputs.halves[o].n_n * (-(t + s) / a.tau_cool_s).exp()
+        };
+        let (l1, l2) = (left(0, t2), left(1, t1));
+        let f = b.inputs.cooling_fraction;
+        let m1 = f * b.inputs.halves[0].n_n - l1;
+        let m2 = f * b.inputs.halves[1].n_n - l2;
+        assert!((m1 - m2).abs() > 1e-6, "{second} mm: {m1} {m2}");
+        let st = p.stall.as_ref().unwrap();
+        assert!((st.margin_n - m1.min(m2)).abs() < 1e-12, "{st:?}");
+        assert!((st.leftover_force_n - l1.max(l2)).abs() < 1e-12, "{st:?}");
+        assert!(st.margin_n > 0.0 && st.i_stall_a.unwrap() > 0.6);
+        first_smaller.push(m1 < m2);
+    }
+    assert_eq!(first_smaller, [false, true], "each half the smaller once");
+}
+
+#[test]
+fn a_design_that_stalls_at_its_threshold_has_an_empty_window() {
+    // Cooling a hundred times slower than heating: just above the
+    // threshold the released actuator still pulls most of N when the other
+    // snaps, so the window closes where it opens.
+    let b = reference(&["environment.cooling_ratio=0.01"]);
+    let p = &b.prediction;
+    let (lo, hi) = p.window_a.unwrap();
+    let hi = hi.unwrap();
+    assert!((lo - p.i_min_a.unwrap()).abs() < 1e-15, "{lo}");
+    assert!(hi > lo && hi < lo * (1.0 + 1e-6), "{lo} {hi}");
+    assert_eq!(p.limit, Some(Reason::Stall));
+    let just_above = reference(&[
+        "environment.cooling_ratio=0.01",
+        &format!("supply.current_a={}", lo * 1.001),
+    ]);
+    assert_eq!(just_above.prediction.limit, Some(Reason::Stall));
+}
+
+#[test]
+fn a_resistance_that_vanishes_below_the_threshold_leaves_no_window() {
+    // R = R0 (1 + α θ) with α = −0.005 /°C falls to nothing at 200 °C,
+    // while a 1 mN/°C actuator needs θ* = N / c_T = 764 °C to pull: no
+    // current reaches the threshold.
+    let b = reference(&[
+        "actuator.alpha_per_c=-0.005",
+        "actuator.thermal_force_n_per_c=1e-3",
+    ]);
+    let p = &b.prediction;
+    let theta = b.inputs.halves[0].n_n / b.inputs.actuators[0].c_t_n_per_c;
+    assert!((theta - 764.4).abs() < 0.1, "{theta}");
+    assert_eq!(p.limit, Some(Reason::BelowThreshold));
+    assert_eq!((p.i_min_a, p.window_a), (None, None));
+}
