@@ -540,3 +540,18 @@ fn a_resistance_that_vanishes_below_the_threshold_leaves_no_window() {
     assert_eq!(p.limit, Some(Reason::BelowThreshold));
     assert_eq!((p.i_min_a, p.window_a), (None, None));
 }
+
+#[test]
+fn when_heat_accumulates_the_released_actuator_never_cools_below_n() {
+    // At 1.2 A the threshold ratio x = (0.5389 / 1.2)² = 0.20 is below
+    // 1 / (1 + τ/τ_c) = 1/4: no steady state, the leftover force is N.
+    let b = reference(&["supply.current_a=1.2"]);
+    let p = &b.prediction;
+    assert_eq!(p.limit, Some(Reason::Stall));
+    assert_eq!(p.half_periods_s, None);
+    let n = b.inputs.halves[0].n_n;
+    let st = p.stall.as_ref().unwrap();
+    assert!((st.leftover_force_n - n).abs() < 1e-12, "{st:?}");
+    assert!((st.margin_n + (1.0 - 0.0278) * n).abs() < 1e-12, "{st:?}");
+    assert!((st.reset_force_n - 0.0278 * n).abs() < 1e-12, "{st:?}");
+}
