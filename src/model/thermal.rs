@@ -496,6 +496,8 @@ mod tests {
         // the tolerance holds over the whole interval.
         let root_x = simpson(&f64::sqrt, 0.0, 1.0, 1e-6, 40);
         assert!((root_x - 2.0 / 3.0).abs() < 1e-6, "{root_x}");
+        let mirrored = simpson(&|x: f64| (1.0 - x).sqrt(), 0.0, 1.0, 1e-6, 40);
+        assert!((mirrored - 2.0 / 3.0).abs() < 1e-6, "{mirrored}");
         // With no tolerance the depth stops it: 10 halvings near 0.
         let deep = simpson(&f64::sqrt, 0.0, 1.0, 0.0, 10);
         assert!((deep - 2.0 / 3.0).abs() < 1e-6, "{deep}");
@@ -636,5 +638,28 @@ mod tests {
                 "{x}"
             );
         }
+    }
+
+    #[test]
+    fn the_quadrature_samples_only_what_its_tolerance_and_depth_need() {
+        let calls = std::cell::Cell::new(0_usize);
+        // A cubic is exact on the first panel: its ends, middle and the
+        // two quarter points.
+        let cubic = |x: f64| {
+            calls.set(calls.get() + 1);
+            x * x * x
+        };
+        assert!((simpson(&cubic, 0.0, 2.0, 1e-9, 40) - 4.0).abs() < 1e-12);
+        assert_eq!(calls.get(), 5);
+        // With no tolerance, depth 10 halves every panel ten times: the
+        // 4097 points of 4096 equal panels.
+        calls.set(0);
+        let root_x = |x: f64| {
+            calls.set(calls.get() + 1);
+            x.sqrt()
+        };
+        let deep = simpson(&root_x, 0.0, 1.0, 0.0, 10);
+        assert!((deep - 2.0 / 3.0).abs() < 1e-6, "{deep}");
+        assert_eq!(calls.get(), 4097);
     }
 }
