@@ -228,3 +228,91 @@ fn scattered_parts_keep_their_holes_first_and_never_lose_to_the_greedy_tour() {
         }
     }
 }
+
+/// A node at `p` with its containers: a test stand-in for what `order`
+/// derives from the geometry.
+fn node_at(p: Point, parent: Option<usize>, member_of: Option<usize>, holders: Vec<usize>) -> Node {
+    Node {
+        pts: vec![p],
+        closed: false,
+        phase: 1,
+        parent,
+        member_of,
+        holders,
+    }
+}
+
+fn container(members: Vec<usize>, parent: Option<usize>) -> Container {
+    let path = Contour::rect(0.0, 0.0, 1.0, 1.0).to_bez_path();
+    Container {
+        members,
+        area: 1.0,
+        bbox: path.bounding_box(),
+        path,
+        parent,
+        leaves: Vec::new(),
+        inner: Vec::new(),
+    }
+}
+
+#[test]
+fn the_precedence_check_counts_each_item_cut_after_an_outline_around_it() {
+    // An outer outline (node 0, container 0), an inner outline (node 1,
+    // container 1, inside container 0) and a hole inside the inner one
+    // (node 2; it lists only the inner outline, the outer is found by
+    // walking up).
+    let p = Point::ZERO;
+    let nodes = vec![
+        node_at(p, None, Some(0), Vec::new()),
+        node_at(p, Some(0), Some(1), vec![0]),
+        node_at(p, Some(1), None, vec![1]),
+    ];
+    let conts = vec![container(vec![0], None), container(vec![1], Some(0))];
+    let count = |order: [usize; 3]| {
+        let seq: Vec<(usize, usize)> = order.iter().map(|&n| (n, 0)).collect();
+        precedence::violations(&nodes, &conts, &seq)
+    };
+    assert_eq!(count([2, 1, 0]), 0);
+    // The hole after the inner outline.
+    assert_eq!(count([1, 2, 0]), 1);
+    // The inner outline after the outer, and the hole after the outer
+    // (found through the inner outline's parent).
+    assert_eq!(count([0, 2, 1]), 2);
+    assert_eq!(count([0, 1, 2]), 2);
+    // An item that straddles the inner outline (it lies in the outer one
+    // and is held by both) counts when cut after the inner outline alone.
+    let mut nodes = nodes;
+    nodes.push(node_at(p, Some(0), None, vec![0, 1]));
+    let seq: Vec<(usize, usize)> = [1, 3, 2, 0].iter().map(|&n| (n, 0)).collect();
+    assert_eq!(precedence::violations(&nodes, &conts, &seq), 2);
+}
+
+#[test]
+fn the_lower_bound_is_the_spanning_tree_of_the_entry_points() {
+    // Nine single-point items on a 10 mm grid and the start 5 mm left of
+    // one corner: the tree is eight 10 mm edges and the 5 mm to the start.
+    // An item with two points (a closed path) joins them at no cost, and
+    // two items meeting at one point are joined there.
+    let mut nodes: Vec<Node> = (0..9)
+        .map(|k| {
+            let p = Point::new(10.0 * (k % 3) as f64, 10.0 * (k / 3) as f64);
+            node_at(p, None, None, Vec::new())
+        })
+        .collect();
+    let start = Point::new(-5.0, 0.0);
+    assert!((bound::lower_bound(&nodes, start) - 85.0).abs() < 1e-9);
+    // One item with points at the grid's two far corners: those two are
+    // joined free, so the tree loses one 10 mm edge.
+    nodes[0].pts.push(Point::new(20.0, 20.0));
+    assert!((bound::lower_bound(&nodes, start) - 75.0).abs() < 1e-9);
+    // A tenth item from that corner to 30 mm right of it: it shares the
+    // corner point, so it joins there at no cost (not by its far end).
+    let mut far = node_at(Point::new(20.0, 20.0), None, None, Vec::new());
+    far.pts.push(Point::new(50.0, 20.0));
+    nodes.push(far);
+    assert!(
+        (bound::lower_bound(&nodes, start) - 75.0).abs() < 1e-9,
+        "{}",
+        bound::lower_bound(&nodes, start)
+    );
+}
