@@ -84,11 +84,6 @@ fn self_intersection(c: &Contour) -> Option<Point> {
     None
 }
 
-/// Whether two closed boxes share a point (touching counts).
-fn boxes_touch(a: kurbo::Rect, b: kurbo::Rect) -> bool {
-    a.x0 <= b.x1 && b.x0 <= a.x1 && a.y0 <= b.y1 && b.y0 <= a.y1
-}
-
 /// Runs every rule on a sheet for a profile; `stock_mm` is the stock sheet
 /// size when known.
 #[must_use]
@@ -219,7 +214,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
     for (i, f) in sheet.folds.iter().enumerate() {
         let fold_box = kurbo::Rect::from_points(f.a, f.b);
         for (h, (pts, hole_box)) in sheet.holes.iter().zip(&hole_pts) {
-            if !boxes_touch(fold_box, *hole_box) {
+            if !fold_box.overlaps(*hole_box) {
                 continue;
             }
             let crosses = (0..pts.len())
