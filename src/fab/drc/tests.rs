@@ -19,6 +19,18 @@ fn sheet(faces: Vec<Face>) -> Sheet {
     }
 }
 
+/// A 20 × 20 mm face with one hole `h`.
+fn square_with_hole(contour: Contour) -> Sheet {
+    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
+    s.holes.push(Hole {
+        part: "p".into(),
+        name: "h".into(),
+        face: 0,
+        contour,
+    });
+    s
+}
+
 fn rules(s: &Sheet, profile: &Profile) -> Vec<(Rule, String)> {
     check(s, profile, None)
         .into_iter()
@@ -359,13 +371,7 @@ fn a_strip_exactly_the_minimum_wide_passes_and_a_hair_narrower_fails() {
 #[test]
 fn a_hole_as_wide_as_the_kerf_cannot_be_cut_and_one_a_hair_wider_can() {
     // A 1.0 mm hole: the beam would burn the whole of it.
-    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
-    s.holes.push(Hole {
-        part: "p".into(),
-        name: "h".into(),
-        face: 0,
-        contour: Contour::circle(Point::new(10.0, 10.0), 0.5),
-    });
+    let s = square_with_hole(Contour::circle(Point::new(10.0, 10.0), 0.5));
     let kerf = |k: f64| {
         rules(
             &s,
@@ -385,13 +391,7 @@ fn a_hole_as_wide_as_the_kerf_cannot_be_cut_and_one_a_hair_wider_can() {
 #[test]
 fn a_bridge_exactly_the_minimum_wide_is_no_warning() {
     // A 2 mm hole 0.5 mm from the face's left edge.
-    let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
-    s.holes.push(Hole {
-        part: "p".into(),
-        name: "h".into(),
-        face: 0,
-        contour: Contour::circle(Point::new(1.5, 10.0), 1.0),
-    });
+    let s = square_with_hole(Contour::circle(Point::new(1.5, 10.0), 1.0));
     let min = |m: f64| {
         rules(
             &s,
@@ -547,15 +547,8 @@ fn a_short_slot_is_as_wide_as_its_ends_and_a_speck_of_a_hole_is_too_narrow() {
     // width is its ends' diameter. A 0.2 mm triangle has no width to
     // measure at all, and is refused.
     let hole = |contour: Contour| {
-        let mut s = sheet(vec![face("a", Contour::rect(0.0, 0.0, 20.0, 20.0))]);
-        s.holes.push(Hole {
-            part: "p".into(),
-            name: "h".into(),
-            face: 0,
-            contour,
-        });
         rules(
-            &s,
+            &square_with_hole(contour),
             &Profile {
                 min_feature_mm: 0.5,
                 kerf_mm: 0.1,

@@ -4,6 +4,17 @@ use super::*;
 use crate::fab::Item;
 use crate::sheet::Layer;
 
+/// Numbers in [0, 1) from a fixed seed (xorshift64): the same scattered
+/// layouts on every run and machine.
+fn xorshift(mut seed: u64) -> impl FnMut() -> f64 {
+    move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
 fn item(path: FabPath, layer: Layer) -> Item {
     Item {
         layer,
@@ -153,13 +164,8 @@ fn groups_of_two_and_three_paths_cannot_be_shortened_by_one_move() {
     // Scattered short lines on a 100 mm square from a fixed seed: no
     // reversal of a run and no move of one line shortens the planned
     // travel, which is often shorter than the nearest-neighbour tour.
-    let mut seed: u64 = 0x2545_f491_4f6c_dd1d;
-    let mut next = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64 * 100.0
-    };
+    let mut unit = xorshift(0x2545_f491_4f6c_dd1d);
+    let mut next = || unit() * 100.0;
     let mut improved = [0; 4];
     for n in [2, 3] {
         for _ in 0..300 {
@@ -197,13 +203,7 @@ fn scattered_parts_keep_their_holes_first_and_never_lose_to_the_greedy_tour() {
     // round the tour runs each part, every hole is cut before the outline
     // around it and the travel is no longer than the nearest-neighbour
     // tour's, nor shorter than the spanning-tree bound.
-    let mut seed: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut next = || {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
     for parts in [3, 4, 6] {
         for _ in 0..40 {
             let mut items = Vec::new();
