@@ -17,12 +17,14 @@ use super::{arr, Container, End, Node, Pt, Unit, GAIN_MM, OR_RUN};
 
 /// Neighbours per path in the search over the joined tour.
 const NEIGHBOURS: usize = 8;
+use super::grid::Grid;
 use kurbo::Point;
 use rstar::RTree;
 
 /// Longest reversal a 2-opt move makes: a reversal costs its length, and
-/// longer ones almost never keep the precedence on a panel.
-const MAX_REVERSAL: usize = 64;
+/// longer ones almost never keep the precedence on a panel (1,000 rather
+/// than 64 takes 0.5 % off the 50-copy panel's travel at no cost in time).
+const MAX_REVERSAL: usize = 1000;
 /// Improvement rounds over the joined tour at most.
 const GLOBAL_ROUNDS: usize = 3;
 
@@ -34,9 +36,6 @@ pub(super) struct Prec {
     /// `earlier[k]`: nodes that must run before node `k` (for a container
     /// member, everything it holds).
     earlier: Vec<Vec<usize>>,
-    /// `root[k]`: the outermost container above node `k` (its part), or
-    /// `usize::MAX` for a path outside every outline.
-    pub(super) root: Vec<usize>,
 }
 
 impl Prec {
@@ -44,13 +43,11 @@ impl Prec {
     pub(super) fn new(nodes: &[Node], conts: &[Container]) -> Prec {
         let mut later: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
         let mut earlier: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
-        let mut root = vec![usize::MAX; nodes.len()];
         for (k, n) in nodes.iter().enumerate() {
             let mut cs: Vec<usize> = n.holders.clone();
             let mut up = n.parent.or(n.member_of);
             while let Some(c) = up {
                 cs.push(c);
-                root[k] = c;
                 up = conts[c].parent;
             }
             if let Some(c) = n.member_of {
@@ -67,11 +64,7 @@ impl Prec {
                 }
             }
         }
-        Prec {
-            later,
-            earlier,
-            root,
-        }
+        Prec { later, earlier }
     }
 }
 
@@ -214,8 +207,10 @@ impl Planner<'_> {
         if gain <= GAIN_MM {
             return false;
         }
-        // A reversed run must hold no pair inside it.
-        let rev_ok = self.may_reverse(seq, pos, i, last, prec, node);
+        // A reversed run must hold no pair inside it (asked only when a
+        // reversed insertion would gain).
+        let rev_ok = std::cell::OnceCell::new();
+        let rev_ok = || *rev_ok.get_or_init(|| self.may_reverse(seq, pos, i, last, prec, node));
         let near = nbrs[node(&seq[i])]
             .iter()
             .chain(nbrs[node(&seq[last])].iter())
@@ -229,7 +224,7 @@ impl Planner<'_> {
             &end,
             (ei, xl),
             gain,
-            |q, r| (!r || rev_ok) && self.may_move(seq, pos, i, last, q, prec, node),
+            |q, r| (!r || rev_ok()) && self.may_move(seq, pos, i, last, q, prec, node),
         );
         let Some((_, q, rev)) = best else {
             return false;
@@ -291,53 +286,29 @@ impl Planner<'_> {
         head: &mut Point,
         prec: &Prec,
         done: &mut [bool],
-        switch_mm: f64,
     ) -> Vec<Unit> {
         let mine = |k: usize| self.nodes[k].phase == phase;
         let mut waiting: Vec<usize> = (0..self.nodes.len())
             .map(|k| prec.earlier[k].iter().filter(|&&m| !done[m]).count())
             .collect();
-        let pts_of = |k: usize| -> Vec<Pt> {
-            self.nodes[k]
-                .pts
-                .iter()
-                .enumerate()
-                .map(|(e, p)| Pt::new(arr(*p), super::tour::pack(k, e)))
-                .collect()
-        };
-        let mut tree = RTree::bulk_load(
-            (0..self.nodes.len())
-                .filter(|&k| mine(k) && !done[k] && waiting[k] == 0)
-                .flat_map(pts_of)
-                .collect(),
-        );
-        let mut out = Vec::new();
-        let mut cur: Option<usize> = None;
-        loop {
-            // Nearest by distance, plus `switch_mm` for a path of another
-            // part than the last one's: finish a part when it is cheap.
-            let mut best: Option<(f64, usize)> = None;
-            for q in tree.nearest_neighbor_iter(arr(*head)) {
-                let d = head.distance(Point::new(q.geom()[0], q.geom()[1]));
-                if best.is_some_and(|(c, _)| d >= c) {
-                    break;
-                }
-                let (k, _) = super::tour::unpack(q.data);
-                let c = if cur.is_some() && cur != Some(prec.root[k]) {
-                    d + switch_mm
+        let owners: Vec<Vec<Point>> = (0..self.nodes.len())
+            .map(|k| {
+                if mine(k) && !done[k] {
+                    self.nodes[k].pts.clone()
                 } else {
-                    d
-                };
-                if best.is_none_or(|(b, _)| c < b) {
-                    best = Some((c, q.data));
+                    Vec::new()
                 }
+            })
+            .collect();
+        let mut grid = Grid::new(&owners);
+        for k in 0..self.nodes.len() {
+            if mine(k) && !done[k] && waiting[k] == 0 {
+                grid.set(k, true);
             }
-            let Some((_, data)) = best else { break };
-            let (k, e) = super::tour::unpack(data);
-            cur = Some(prec.root[k]);
-            for p in pts_of(k) {
-                tree.remove(&p);
-            }
+        }
+        let mut out = Vec::new();
+        while let Some((k, e)) = grid.nearest(*head) {
+            grid.set(k, false);
             done[k] = true;
             let u = Unit::Node { node: k, e };
             *head = self.exit(&u);
@@ -345,9 +316,7 @@ impl Planner<'_> {
             for &m in &prec.later[k] {
                 waiting[m] -= 1;
                 if waiting[m] == 0 && mine(m) && !done[m] {
-                    for p in pts_of(m) {
-                        tree.insert(p);
-                    }
+                    grid.set(m, true);
                 }
             }
         }

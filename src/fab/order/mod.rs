@@ -13,7 +13,7 @@
 //! parent is the smallest closed cut contour around it). The tour is built
 //! level by level: the children of a contour (leaf items, and nested
 //! contours with their own contents as blocks) are ordered by nearest
-//! neighbour from the head (an R-tree of entry points, rstar), then
+//! neighbour from the head (a grid of entry points, [`grid`]), then
 //! improved by 2-opt and Or-opt moves drawn from neighbour lists (the
 //! nearest units by R-tree), and each closed contour's entry vertex is
 //! re-picked between its neighbours. A level runs from the head towards
@@ -30,14 +30,18 @@
 //!
 //! **Across parts.** A second tour is built over every path at once:
 //! nearest neighbour where a path is a candidate once everything that must
-//! run before it has run, with an extra cost for moving on to another part
-//! (a few values tried, `SWITCH_MM`); then Or-opt and 2-opt over the
-//! joined tour that check the precedence pairs a move carries across each
-//! other (`global`). The shorter of the two tours is kept.
+//! run before it has run; then Or-opt and 2-opt over the joined tour that
+//! check the precedence pairs a move carries across each other
+//! (`global`). The two tours and the lower bound are built on the cores at
+//! once; the per-part tour is kept unless the joined one is shorter. The
+//! joined nearest-neighbour tour, before its moves, is the report's
+//! baseline (`greedy_mm`).
 //!
 //! **Containment.** An item is under a closed cut contour when any of its
 //! probe points (its first segment's midpoint and every vertex) lies
-//! inside: one point can sit exactly on the contour's edge.
+//! inside: one point can sit exactly on the contour's edge. The contours
+//! whose boxes meet the item's box are the candidates (an R-tree); each
+//! item is placed on its own, on all cores.
 //!
 //! **Lower bound.** Any order's travel is at least the weight of a minimum
 //! spanning tree over the items and the start point, with the distance
@@ -84,9 +88,6 @@ const NEIGHBOURS: usize = 8;
 const OR_RUN: usize = 8;
 /// Improvement rounds per level at most.
 const ROUNDS: usize = 4;
-/// Extra cost, mm, of moving on to another part in the joined nearest
-/// neighbour; each is tried and the shortest tour kept.
-const SWITCH_MM: [f64; 4] = [0.0, 15.0, 30.0, 100.0];
 /// Smallest accepted gain, mm.
 const GAIN_MM: f64 = 1e-9;
 
@@ -167,6 +168,7 @@ impl End<'_> {
 
 mod bound;
 mod global;
+mod grid;
 mod local_search;
 mod precedence;
 #[cfg(test)]
@@ -221,6 +223,17 @@ fn probes(p: &FabPath) -> Vec<Point> {
     out.push(probe(p));
     out.extend(p.vertices.iter().map(|v| v.p));
     out
+}
+
+/// The box around `pts`, closed, for the R-tree of containers.
+fn points_box(pts: &[Point]) -> Option<rstar::AABB<[f64; 2]>> {
+    let first = pts.first()?;
+    let (mut lo, mut hi) = (arr(*first), arr(*first));
+    for p in &pts[1..] {
+        lo = [lo[0].min(p.x), lo[1].min(p.y)];
+        hi = [hi[0].max(p.x), hi[1].max(p.y)];
+    }
+    Some(rstar::AABB::from_corners(lo, hi))
 }
 
 /// Orders `items` into one tour from `start` that keeps the cut
@@ -315,19 +328,28 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
         let conts = &conts;
         let ctree = &ctree;
         let own_area = own.map(|o| (conts[o].area, o));
-        let mut out: Vec<usize> = pts
-            .iter()
-            .flat_map(|&p| {
-                ctree
-                    .locate_all_at_point(arr(p))
-                    .map(|b| b.data)
-                    .filter(move |&k| conts[k].path.contains(p))
-            })
+        // The candidates first (the boxes that meet the points' box, then
+        // the cheap filters), then one point inside is enough: the winding
+        // test is the costly part.
+        let Some(env) = points_box(pts) else {
+            return Vec::new();
+        };
+        let mut out: Vec<usize> = ctree
+            .locate_in_envelope_intersecting(env)
+            .map(|b| b.data)
             .filter(|&k| Some(k) != own)
             .filter(|&k| own_area.is_none_or(|(a, o)| (conts[k].area, k) > (a, o)))
             .collect();
         out.sort_unstable();
         out.dedup();
+        out.retain(|&k| {
+            let c = &conts[k];
+            // The box test closed on every side, as the R-tree's.
+            let b = c.bbox;
+            pts.iter().any(|&p| {
+                (b.x0..=b.x1).contains(&p.x) && (b.y0..=b.y1).contains(&p.y) && c.path.contains(p)
+            })
+        });
         out
     };
     let smallest = |hs: &[usize]| -> Option<usize> {
@@ -335,14 +357,26 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
             .copied()
             .min_by(|&a, &b| conts[a].area.total_cmp(&conts[b].area).then(a.cmp(&b)))
     };
-    for (k, &i) in made.iter().enumerate() {
-        if nodes[k].member_of.is_none() {
-            let hs = holders_of(&probes(&items[i].path), None);
+    // Each item on its own, on all cores.
+    use rayon::prelude::*;
+    let leaf_holders: Vec<Option<Vec<usize>>> = made
+        .par_iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            nodes[k]
+                .member_of
+                .is_none()
+                .then(|| holders_of(&probes(&items[i].path), None))
+        })
+        .collect();
+    for (k, hs) in leaf_holders.into_iter().enumerate() {
+        if let Some(hs) = hs {
             nodes[k].parent = smallest(&hs);
             nodes[k].holders = hs;
         }
     }
     let cont_holders: Vec<Vec<usize>> = (0..conts.len())
+        .into_par_iter()
         .map(|k| {
             let pts: Vec<Point> = conts[k]
                 .members
@@ -385,10 +419,20 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
         conts: &conts,
     };
     let prec = global::Prec::new(&nodes, &conts);
-    let run = |search: bool| -> (Vec<(usize, usize)>, f64) {
+    let phases: &[u8] = if marks_first { &[0, 1] } else { &[1] };
+    let as_pairs = |seq: &[Unit]| -> Vec<(usize, usize)> {
+        seq.iter()
+            .map(|u| match *u {
+                Unit::Node { node, e } => (node, e),
+                Unit::Block { .. } => unreachable!("a whole tour holds paths only"),
+            })
+            .collect()
+    };
+    let free = End { via: &[], to: None };
+    // Each part's work together: contents, then outline.
+    let per_part = || -> (Vec<Unit>, f64) {
         let mut out = Vec::with_capacity(nodes.len());
         let mut head = start;
-        let phases: &[u8] = if marks_first { &[0, 1] } else { &[1] };
         for &ph in phases {
             planner.level(
                 &top_leaves,
@@ -397,7 +441,7 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
                 ph,
                 &mut head,
                 None,
-                search,
+                true,
                 &mut out,
             );
         }
@@ -405,75 +449,49 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
             .iter()
             .map(|&(node, e)| Unit::Node { node, e })
             .collect();
-        let free = End { via: &[], to: None };
-        if search {
-            // Parts were ordered from estimated starts: re-pick the entry
-            // vertices along the joined tour (a linear pass).
-            for _ in 0..2 {
-                if !planner.repick(&mut seq, start, &free) {
-                    break;
-                }
+        // Parts were ordered from estimated starts: re-pick the entry
+        // vertices along the joined tour (a linear pass).
+        for _ in 0..2 {
+            if !planner.repick(&mut seq, start, &free) {
+                break;
             }
         }
         let t = planner.travel(&seq, start, &free);
-        let out = seq
-            .iter()
-            .map(|u| match *u {
-                Unit::Node { node, e } => (node, e),
-                Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
-            })
-            .collect();
-        (out, t)
+        (seq, t)
     };
-    // A second construction: nearest neighbour over every path at once
-    // under the precedence, then the same moves over the joined tour;
-    // the shorter tour is kept.
-    // Every construction on the cores at once (the per-part tours beside
-    // the joined ones, each switch cost on its own); the first shortest is
-    // kept, so the result does not depend on the threads.
-    let joined = || -> Vec<(f64, Vec<Unit>)> {
-        use rayon::prelude::*;
-        SWITCH_MM
-            .par_iter()
-            .map(|&switch_mm| {
-                let free = End { via: &[], to: None };
-                let mut done = vec![false; nodes.len()];
-                let mut head = start;
-                let phases: &[u8] = if marks_first { &[0, 1] } else { &[1] };
-                let mut seq: Vec<Unit> = Vec::new();
-                for &ph in phases {
-                    // Each phase from where the one before ended.
-                    let h = head;
-                    let mut p = planner.nearest_joined(ph, &mut head, &prec, &mut done, switch_mm);
-                    planner.improve_joined(&mut p, h, &prec);
-                    head = p.last().map_or(h, |u| planner.exit(u));
-                    seq.extend(p);
-                }
-                (planner.travel(&seq, start, &free), seq)
-            })
-            .collect()
-    };
-    let (((greedy, greedy_mm), (best, travel_mm)), joined) =
-        rayon::join(|| rayon::join(|| run(false), || run(true)), joined);
-    let (mut chosen, mut travel_mm) = if travel_mm <= greedy_mm {
-        (best, travel_mm)
-    } else {
-        (greedy, greedy_mm)
-    };
-    for (t, seq) in joined {
-        if t < travel_mm - GAIN_MM {
-            travel_mm = t;
-            chosen = seq
-                .iter()
-                .map(|u| match *u {
-                    Unit::Node { node, e } => (node, e),
-                    Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
-                })
-                .collect();
+    // Across parts: nearest neighbour over every path at once under the
+    // precedence (its travel is the report's nearest-neighbour baseline),
+    // then the moves over the joined tour.
+    let joined = || -> (Vec<Unit>, f64, f64) {
+        let mut done = vec![false; nodes.len()];
+        let mut head = start;
+        let mut seq: Vec<Unit> = Vec::new();
+        let mut greedy = 0.0;
+        for &ph in phases {
+            // Each phase from where the one before ended.
+            let h = head;
+            let mut p = planner.nearest_joined(ph, &mut head, &prec, &mut done);
+            greedy += planner.travel(&p, h, &free);
+            planner.improve_joined(&mut p, h, &prec);
+            head = p.last().map_or(h, |u| planner.exit(u));
+            seq.extend(p);
         }
-    }
+        let t = planner.travel(&seq, start, &free);
+        (seq, t, greedy)
+    };
+    // Both on the cores at once, with the lower bound; the per-part tour
+    // is kept unless the joined one is shorter, so the result does not
+    // depend on the threads.
+    let ((part, (joint, joint_mm, greedy_mm)), lower_bound_mm) = rayon::join(
+        || rayon::join(per_part, joined),
+        || bound::lower_bound(&nodes, start),
+    );
+    let (chosen, travel_mm) = if joint_mm < part.1 - GAIN_MM {
+        (as_pairs(&joint), joint_mm)
+    } else {
+        (as_pairs(&part.0), part.1)
+    };
     let precedence_violations = precedence::violations(&nodes, &conts, &chosen);
-    let lower_bound_mm = bound::lower_bound(&nodes, start);
     // Orient the paths once, in the chosen order.
     let mut slots: Vec<Option<Item>> = items.into_iter().map(Some).collect();
     let mut out: Vec<Item> = Vec::with_capacity(slots.len());

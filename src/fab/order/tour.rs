@@ -1,9 +1,9 @@
 //! The tour of one level: units, their entry points, nearest neighbour
 //! over an R-tree, and the recursion into blocks.
 
-use super::{arr, Container, End, Node, Pt, Unit};
+use super::grid::Grid;
+use super::{Container, End, Node, Unit};
 use kurbo::Point;
-use rstar::RTree;
 
 pub(super) struct Planner<'a> {
     pub(super) nodes: &'a [Node],
@@ -113,43 +113,27 @@ impl Planner<'_> {
         out
     }
 
-    /// Nearest neighbour from `head` over an R-tree of every unit's entry
+    /// Nearest neighbour from `head` over a grid of every unit's entry
     /// points; sets each unit's entry.
     pub(super) fn nearest_neighbour(&self, mut units: Vec<Unit>, head: Point) -> Vec<Unit> {
-        let mut pts: Vec<Pt> = Vec::new();
-        for (i, u) in units.iter().enumerate() {
-            match *u {
-                Unit::Node { node, .. } => {
-                    let n = &self.nodes[node];
-                    for (k, p) in n.pts.iter().enumerate() {
-                        pts.push(Pt::new(arr(*p), pack(i, k)));
-                    }
-                }
-                Unit::Block { ends, .. } => {
-                    pts.push(Pt::new(arr(ends[0]), pack(i, 0)));
-                    pts.push(Pt::new(arr(ends[1]), pack(i, 1)));
-                }
-            }
+        let owners: Vec<Vec<Point>> = units
+            .iter()
+            .map(|u| match *u {
+                Unit::Node { node, .. } => self.nodes[node].pts.clone(),
+                Unit::Block { ends, .. } => ends.to_vec(),
+            })
+            .collect();
+        let mut grid = Grid::new(&owners);
+        for i in 0..units.len() {
+            grid.set(i, true);
         }
-        let mut tree = RTree::bulk_load(pts);
         let mut out = Vec::with_capacity(units.len());
         let mut h = head;
-        while let Some(best) = tree.nearest_neighbor(arr(h)).copied() {
-            let (i, k) = unpack(best.data);
+        while let Some((i, k)) = grid.nearest(h) {
             match &mut units[i] {
-                Unit::Node { node, e } => {
-                    *e = k;
-                    let n = &self.nodes[*node];
-                    for (j, p) in n.pts.iter().enumerate() {
-                        tree.remove(&Pt::new(arr(*p), pack(i, j)));
-                    }
-                }
-                Unit::Block { ends, e, .. } => {
-                    *e = k;
-                    tree.remove(&Pt::new(arr(ends[0]), pack(i, 0)));
-                    tree.remove(&Pt::new(arr(ends[1]), pack(i, 1)));
-                }
+                Unit::Node { e, .. } | Unit::Block { e, .. } => *e = k,
             }
+            grid.set(i, false);
             h = self.exit(&units[i]);
             out.push(units[i]);
         }
@@ -283,12 +267,4 @@ impl Planner<'_> {
             *head = self.exit(u);
         }
     }
-}
-
-pub(super) fn pack(i: usize, k: usize) -> usize {
-    (i << 20) | k
-}
-
-pub(super) fn unpack(v: usize) -> (usize, usize) {
-    (v >> 20, v & ((1 << 20) - 1))
 }
