@@ -13,13 +13,12 @@
 //! holds it, and a move can only break pairs it carries across each other.
 
 use super::tour::Planner;
-use super::{arr, Container, End, Node, Pt, Unit, GAIN_MM, OR_RUN};
+use super::{Container, End, Node, Unit, GAIN_MM, OR_RUN};
 
 /// Neighbours per path in the search over the joined tour.
 const NEIGHBOURS: usize = 8;
 use super::grid::Grid;
 use kurbo::Point;
-use rstar::RTree;
 
 /// Longest reversal a 2-opt move makes: a reversal costs its length, and
 /// longer ones almost never keep the precedence on a panel (1,000 rather
@@ -83,7 +82,7 @@ impl Planner<'_> {
         };
         // A closed path stands where it is entered (an outline's first
         // vertex may be a part's length away), an open one at its middle.
-        let reps: Vec<Pt> = seq
+        let reps: Vec<(Point, usize)> = seq
             .iter()
             .map(|u| {
                 let k = node(u);
@@ -92,19 +91,21 @@ impl Planner<'_> {
                 } else {
                     self.rep(u)
                 };
-                Pt::new(arr(p), k)
+                (p, k)
             })
             .collect();
-        let tree = RTree::bulk_load(reps.clone());
         let k = NEIGHBOURS.min(n - 1);
         // Neighbour lists by node.
         let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
-        for r in &reps {
-            nbrs[r.data] = tree
-                .nearest_neighbor_iter(*r.geom())
-                .filter(|q| q.data != r.data)
-                .take(k)
-                .map(|q| q.data)
+        let mut grid = Grid::new(&reps.iter().map(|r| vec![r.0]).collect::<Vec<_>>());
+        for o in 0..reps.len() {
+            grid.set(o, true);
+        }
+        for (o, r) in reps.iter().enumerate() {
+            nbrs[r.1] = grid
+                .k_nearest(r.0, k, o)
+                .into_iter()
+                .map(|q| reps[q].1)
                 .collect();
         }
         let mut pos: Vec<usize> = vec![usize::MAX; self.nodes.len()];

@@ -194,6 +194,60 @@ impl Grid {
             )
         })
     }
+
+    /// The `k` owners that are on nearest to `q` (each by its nearest
+    /// point), nearest first, leaving out `skip`; ties go to the lower
+    /// point number.
+    pub(super) fn k_nearest(&self, q: Point, k: usize, skip: usize) -> Vec<usize> {
+        // (squared distance, point, owner), sorted; at most k, one per owner.
+        let mut best: Vec<(f64, u32, usize)> = Vec::with_capacity(k + 1);
+        if k == 0 {
+            return Vec::new();
+        }
+        let (cx, cy) = self.cell_of(q);
+        let reach = self.nx.max(self.ny);
+        for r in 0..=reach {
+            let (lo_y, hi_y) = (cy as isize - r as isize, cy + r);
+            let (lo_x, hi_x) = (cx as isize - r as isize, cx + r);
+            for y in lo_y.max(0) as usize..=hi_y.min(self.ny - 1) {
+                let edge_row = y as isize == lo_y || y == hi_y;
+                let mut x = lo_x.max(0) as usize;
+                while x <= hi_x.min(self.nx - 1) {
+                    let c = y * self.nx + x;
+                    if self.live[c] > 0 {
+                        for &i in &self.ids[self.start[c] as usize..self.start[c + 1] as usize] {
+                            let o = self.owner[i as usize] as usize;
+                            if o == skip || !self.on[o] {
+                                continue;
+                            }
+                            let key = (self.pts[i as usize].distance_squared(q), i);
+                            if let Some(at) = best.iter().position(|b| b.2 == o) {
+                                if key >= (best[at].0, best[at].1) {
+                                    continue;
+                                }
+                                best.remove(at);
+                            } else if best.len() == k && key >= (best[k - 1].0, best[k - 1].1) {
+                                continue;
+                            }
+                            let at = best.partition_point(|b| (b.0, b.1) < key);
+                            best.insert(at, (key.0, key.1, o));
+                            best.truncate(k);
+                        }
+                    }
+                    if edge_row || x == hi_x {
+                        x += 1;
+                    } else {
+                        x = hi_x.min(self.nx - 1).max(x + 1);
+                    }
+                }
+            }
+            let bound = r as f64 * self.cell_mm;
+            if best.len() == k && best[k - 1].0 <= bound * bound {
+                break;
+            }
+        }
+        best.into_iter().map(|b| b.2).collect()
+    }
 }
 
 #[cfg(test)]
@@ -254,6 +308,56 @@ mod tests {
         // Back on: found again from anywhere.
         g.set(owners.len() - 2, true);
         assert_eq!(g.nearest(Point::new(0.0, 0.0)), Some((owners.len() - 2, 0)));
+    }
+
+    /// The k nearest owners equal a sort of every owner by its nearest
+    /// point, ties to the lower point number, the skipped owner left out.
+    #[test]
+    fn k_nearest_equals_the_sorted_scan() {
+        let mut s: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut rnd = move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 4_000) as f64 / 40.0
+        };
+        let owners: Vec<Vec<Point>> = (0..200)
+            .map(|k| (0..1 + k % 3).map(|_| Point::new(rnd(), rnd())).collect())
+            .collect();
+        let mut g = Grid::new(&owners);
+        for o in 0..owners.len() {
+            g.set(o, o % 7 != 3);
+        }
+        for (qi, q) in [
+            Point::new(50.0, 50.0),
+            Point::new(-30.0, 120.0),
+            owners[5][0],
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            for k in [1, 8, 12, 500] {
+                let mut want: Vec<(f64, usize, usize)> = Vec::new();
+                let mut id = 0;
+                for (o, ps) in owners.iter().enumerate() {
+                    let mut mine: Option<(f64, usize)> = None;
+                    for p in ps {
+                        let d = p.distance_squared(q);
+                        if mine.is_none_or(|(md, _)| d < md) {
+                            mine = Some((d, id));
+                        }
+                        id += 1;
+                    }
+                    if o != 5 && o % 7 != 3 {
+                        let (d, i) = mine.expect("every owner has a point");
+                        want.push((d, i, o));
+                    }
+                }
+                want.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                let want: Vec<usize> = want.iter().take(k).map(|w| w.2).collect();
+                assert_eq!(g.k_nearest(q, k, 5), want, "query {qi}, k = {k}");
+            }
+        }
     }
 
     #[test]

@@ -1,10 +1,10 @@
 //! Local search on one level: 2-opt and Or-opt moves from neighbour
 //! lists, and entry re-picking on closed contours.
 
+use super::grid::Grid;
 use super::tour::Planner;
-use super::{arr, End, Pt, Unit, GAIN_MM, NEIGHBOURS, OR_RUN, ROUNDS};
+use super::{End, Unit, GAIN_MM, NEIGHBOURS, OR_RUN, ROUNDS};
 use kurbo::Point;
-use rstar::RTree;
 
 impl Planner<'_> {
     pub(super) fn can_flip(&self, u: &Unit) -> bool {
@@ -43,30 +43,16 @@ impl Planner<'_> {
             return;
         }
         // Neighbour lists by unit identity (its index in `ids`).
-        let reps: Vec<Pt> = seq
-            .iter()
-            .enumerate()
-            .map(|(i, u)| Pt::new(arr(self.rep(u)), i))
-            .collect();
-        let tree = RTree::bulk_load(reps.clone());
+        let reps: Vec<Vec<Point>> = seq.iter().map(|u| vec![self.rep(u)]).collect();
+        let mut grid = Grid::new(&reps);
+        for i in 0..n {
+            grid.set(i, true);
+        }
         let k = NEIGHBOURS.min(n - 1);
-        let nbrs: Vec<Vec<usize>> = reps
-            .iter()
-            .map(|r| {
-                tree.nearest_neighbor_iter(*r.geom())
-                    .filter(|q| q.data != r.data)
-                    .take(k)
-                    .map(|q| q.data)
-                    .collect()
-            })
-            .collect();
+        let nbrs: Vec<Vec<usize>> = (0..n).map(|i| grid.k_nearest(reps[i][0], k, i)).collect();
         // The head is no unit: it has one more unit to list than a unit
         // (in a group of two, both: reversing the whole group is a move).
-        let head_nbrs: Vec<usize> = tree
-            .nearest_neighbor_iter(arr(head))
-            .take(NEIGHBOURS.min(n))
-            .map(|q| q.data)
-            .collect();
+        let head_nbrs: Vec<usize> = grid.k_nearest(head, NEIGHBOURS.min(n), usize::MAX);
         // ids[p]: identity of the unit at position p; pos[id]: its position.
         let mut ids: Vec<usize> = (0..n).collect();
         let mut pos: Vec<usize> = (0..n).collect();

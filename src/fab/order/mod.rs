@@ -91,8 +91,6 @@ const ROUNDS: usize = 4;
 /// Smallest accepted gain, mm.
 const GAIN_MM: f64 = 1e-9;
 
-type Pt = GeomWithData<[f64; 2], usize>;
-
 fn arr(p: Point) -> [f64; 2] {
     [p.x, p.y]
 }
