@@ -302,6 +302,197 @@ pub fn report_text(a: &Analysis) -> String {
 
 #[cfg(test)]
 mod tests {
+
+    use super::{band_text, percentile, report_text, Analysis, Sensitivity};
+    use crate::input::Design;
+    use std::collections::BTreeMap;
+
+    fn analysis(band: Option<[f64; 2]>, running: f64) -> Analysis {
+        Analysis {
+            t_osc_band_s: band,
+            t_osc_median_s: band.map(|_| 4.5),
+            running_fraction: running,
+            not_running: BTreeMap::from([("stall", 50)]),
+            samples: 200,
+            seed: 7,
+            sensitivities: vec![
+                Sensitivity {
+                    input: "clamp span".into(),
+                    d_ln_t_d_ln_x: -2.5,
+                },
+                Sensitivity {
+                    input: "environment.c_th_ws_per_c".into(),
+                    d_ln_t_d_ln_x: 1.0,
+                },
+            ],
+        }
+    }
+
+    #[test]
+    fn the_band_on_the_sheet_gives_the_share_that_runs_only_when_some_do_not() {
+        let a = analysis(Some([3.4, 5.6]), 1.0);
+        assert_eq!(band_text(&a).unwrap(), "tolerances: 90 % band 3.40-5.60 s");
+        let a = analysis(Some([3.4, 5.6]), 0.75);
+        assert_eq!(
+            band_text(&a).unwrap(),
+            "tolerances: 90 % band 3.40-5.60 s (75 % of samples run)"
+        );
+        assert_eq!(band_text(&analysis(None, 0.05)), None);
+    }
+
+    #[test]
+    fn the_report_gives_the_band_what_does_not_run_and_the_sensitivities() {
+        assert_eq!(
+            report_text(&analysis(Some([3.4, 5.6]), 0.75)),
+            "200 samples (seed 7): 75.0 % run; median 4.500 s, 90 % band 3.400-5.600 s\n  \
+             50 samples do not run: stall\n\
+             sensitivities d ln T / d ln x, largest first:\n     \
+             -2.500  clamp span\n      \
+             1.000  environment.c_th_ws_per_c\n"
+        );
+        let text = report_text(&analysis(None, 0.05));
+        assert!(
+            text.starts_with("200 samples (seed 7): 5.0 % run; too few run for a band\n"),
+            "{text}"
+        );
+    }
+
+    #[test]
+    fn percentiles_interpolate_between_ranks() {
+        let v = [1.0, 2.0, 3.0, 5.0];
+        assert_eq!(percentile(&v, 0.0), 1.0);
+        assert_eq!(percentile(&v, 0.5), 2.5);
+        assert_eq!(percentile(&v, 1.0), 5.0);
+        // Rank 2.7: 70 % of the way from 3 to 5.
+        assert!((percentile(&v, 0.9) - 4.4).abs() < 1e-12);
+    }
+
+    /// The reference with no spread in anything, `samples` samples and an
+    /// actuator `length_mm` long.
+    fn without_spread(samples: u32, length_mm: f64) -> crate::build::Built {
+        let mut d = Design::reference();
+        d.actuator.length_mm = length_mm;
+        d.tolerance = crate::input::Tolerances {
+            cut_mm: 0.0,
+            fold_deg: 0.0,
+            resistance_rel: 0.0,
+            stiffness_rel: 0.0,
+            c_th_rel: 0.0,
+            lambda_rel: 0.0,
+            samples,
+            seed: 1,
+        };
+        crate::build::build(&d).unwrap()
+    }
+
+    #[test]
+    fn without_spread_every_sample_runs_at_the_nominal_period() {
+        // Also for an actuator longer than the one its constants were
+        // measured on (69 mm): the samples scale C_th and λ as the
+        // nominal does.
+        for length in [69.0, 72.0] {
+            let b = without_spread(20, length);
+            let t = b.prediction.t_osc_s.unwrap();
+            let a = &b.tolerance;
+            let [lo, hi] = a.t_osc_band_s.unwrap();
+            assert!(
+                (lo - t).abs() < 1e-9 && (hi - t).abs() < 1e-9,
+                "{lo} {hi} {t}"
+            );
+            assert!((a.t_osc_median_s.unwrap() - t).abs() < 1e-9);
+            assert_eq!(a.running_fraction, 1.0);
+            assert!(a.not_running.is_empty());
+        }
+    }
+
+    #[test]
+    fn twenty_samples_make_a_band_and_nineteen_do_not() {
+        let a = without_spread(20, 69.0).tolerance;
+        assert!(a.t_osc_band_s.is_some());
+        let a = without_spread(19, 69.0).tolerance;
+        assert_eq!(a.t_osc_band_s, None);
+        assert!((a.t_osc_median_s.unwrap() - 4.2396).abs() < 1e-4);
+        let a = without_spread(0, 69.0).tolerance;
+        assert_eq!((a.running_fraction, a.t_osc_median_s), (0.0, None));
+    }
+
+    #[test]
+    fn the_reference_band_what_does_not_run_and_the_sensitivities() {
+        // What `cutfold tolerance` prints for the reference (seed 1, 1000
+        // samples): the clamp span's ±2° wall folds stop four samples in
+        // five.
+        let a = crate::build::build(&Design::reference()).unwrap().tolerance;
+        let [lo, hi] = a.t_osc_band_s.unwrap();
+        assert!(
+            (lo - 3.263).abs() < 1e-3 && (hi - 11.130).abs() < 1e-3,
+            "{lo} {hi}"
+        );
+        assert!((a.t_osc_median_s.unwrap() - 5.018).abs() < 1e-3);
+        assert_eq!(a.running_fraction, 0.213);
+        assert_eq!(
+            a.not_running,
+            BTreeMap::from([
+                ("below-threshold", 348),
+                ("not-bistable", 258),
+                ("stall", 181)
+            ])
+        );
+        let expect = [
+            ("clamp span", -190.807),
+            ("beam flat length", 189.038),
+            ("supply.current_a", -5.183),
+            ("actuator.thermal_force_n_per_c", -2.591),
+            ("actuator.resistance_ohm", -2.591),
+            ("environment.lambda_w_per_c", 1.591),
+            ("actuator length", -1.168),
+            ("actuator.stiffness_n_per_mm", 1.168),
+            ("environment.c_th_ws_per_c", 1.000),
+            ("environment.cooling_ratio", 0.018),
+        ];
+        assert_eq!(a.sensitivities.len(), expect.len());
+        for (name, v) in expect {
+            let s = a.sensitivities.iter().find(|s| s.input == name).unwrap();
+            assert!(
+                (s.d_ln_t_d_ln_x - v).abs() < 1e-3,
+                "{name}: {}",
+                s.d_ln_t_d_ln_x
+            );
+        }
+        let mags: Vec<f64> = a
+            .sensitivities
+            .iter()
+            .map(|s| s.d_ln_t_d_ln_x.abs())
+            .collect();
+        assert!(mags.windows(2).all(|w| w[0] >= w[1]), "{mags:?}");
+    }
+
+    #[test]
+    fn taller_walls_widen_the_band_a_fold_tolerance_gives() {
+        // A wall folded δ past upright moves the clamp by its height × sin δ.
+        let width = |wall: f64| {
+            let mut d = Design::reference();
+            d.tolerance = crate::input::Tolerances {
+                cut_mm: 0.0,
+                fold_deg: 0.05,
+                resistance_rel: 0.0,
+                stiffness_rel: 0.0,
+                c_th_rel: 0.0,
+                lambda_rel: 0.0,
+                samples: 100,
+                seed: 1,
+            };
+            d.parts.get_mut("frame").unwrap()["wall_height_mm"] = toml::Value::Float(wall);
+            let [lo, hi] = crate::build::build(&d)
+                .unwrap()
+                .tolerance
+                .t_osc_band_s
+                .unwrap();
+            hi - lo
+        };
+        let (w14, w28) = (width(14.0), width(28.0));
+        assert!(w14 > 0.0 && w28 > 1.5 * w14, "{w14} {w28}");
+    }
+
     #[test]
     fn template_defaults_are_the_model_constants() {
         let d = crate::input::Design::reference();
