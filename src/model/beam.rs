@@ -211,4 +211,68 @@ mod tests {
         g.flat_length_mm = 40.0 + 4.0 * 0.28;
         assert!((snap_from_geometry(&g).w_rise_mm + 4.24).abs() < 1e-9);
     }
+
+    #[test]
+    fn the_snap_force_scales_with_width_modulus_and_span() {
+        // F ∝ E b t³ h / S³ (the measured 0.42 N at the reference).
+        let r = BeamGeometry::REFERENCE;
+        let f = |g: BeamGeometry| snap_from_geometry(&g).f_snap_n;
+        let wide = BeamGeometry {
+            width_mm: 20.0,
+            ..r
+        };
+        assert!((f(wide) - 0.84).abs() < 1e-9);
+        let soft = BeamGeometry {
+            youngs_modulus_mpa: 2000.0,
+            ..r
+        };
+        assert!((f(soft) - 0.21).abs() < 1e-9);
+        // Twice the span at the same strain: the rise doubles, S³ grows
+        // eightfold, so a quarter of the force; the snap positions double.
+        let long = BeamGeometry {
+            span_mm: 80.0,
+            flat_length_mm: 80.56,
+            ..r
+        };
+        assert!((f(long) - 0.42 / 4.0).abs() < 1e-9, "{}", f(long));
+        let s = snap_from_geometry(&long);
+        assert!((s.w_rise_mm + 4.24).abs() < 1e-9 && (s.w_snap_mm + 1.78).abs() < 1e-9);
+        // Beam theory sees the same quarter.
+        let (p, q) = (predict_snap(&r), predict_snap(&long));
+        assert!((q.f_snap_inextensible_n / p.f_snap_inextensible_n - 0.25).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_ideal_beam_rises_and_snaps_at_its_apex() {
+        let g = BeamGeometry::REFERENCE;
+        let p = predict_snap(&g);
+        assert!((p.w_rise_mm + 2.1305).abs() < 1e-4, "{}", p.w_rise_mm);
+        assert_eq!(p.w_snap_mm, p.w_rise_mm);
+        assert_eq!(
+            (p.calibrated_w_rise_mm, p.calibrated_w_snap_mm),
+            (-2.12, -0.89)
+        );
+        assert!((p.calibrated_f_snap_n - 0.42).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_strip_not_longer_than_its_span_has_no_rise_and_no_snap() {
+        for flat in [40.0, 39.5] {
+            let g = BeamGeometry {
+                flat_length_mm: flat,
+                ..BeamGeometry::REFERENCE
+            };
+            assert_eq!(g.rise_mm(), 0.0, "{flat}");
+            let s = snap_from_geometry(&g);
+            assert_eq!((s.w_rise_mm, s.f_snap_n), (0.0, 0.0), "{flat}");
+            // No calibrated force to compare with: the ratios are undefined.
+            let p = predict_snap(&g);
+            assert!(p.f_snap_inextensible_ratio.is_nan() && p.w_rise_ratio.is_nan());
+        }
+        let g = BeamGeometry {
+            flat_length_mm: 41.0,
+            ..BeamGeometry::REFERENCE
+        };
+        assert!((g.precompression_mm() - 1.0).abs() < 1e-12);
+    }
 }
