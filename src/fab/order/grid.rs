@@ -108,13 +108,10 @@ impl Grid {
     }
 
     fn cell_of(&self, p: Point) -> (usize, usize) {
+        // A float-to-integer cast saturates (below 0 and NaN give 0), so a
+        // query off the grid lands in its nearest edge cell.
         let f = |v: f64, o: f64, n: usize| -> usize {
-            let k = ((v - o) / self.cell_mm).floor();
-            if k.is_nan() || k < 0.0 {
-                0
-            } else {
-                (k as usize).min(n - 1)
-            }
+            (((v - o) / self.cell_mm).floor() as usize).min(n - 1)
         };
         (
             f(p.x, self.origin.x, self.nx),
@@ -255,118 +252,221 @@ mod tests {
     use super::Grid;
     use kurbo::Point;
 
-    /// The grid's answer is the brute-force nearest point among the owners
-    /// on, with ties to the lower point number, as owners go off one by one.
-    #[test]
-    fn nearest_equals_the_scan_of_every_point() {
-        let mut s: u64 = 0x2545_f491_4f6c_dd1d;
-        let mut rnd = move || {
+    /// Seeded xorshift: numbers in `0..scale` in steps of `scale / 10_000`.
+    fn rng(seed: u64, scale: f64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
             s ^= s << 13;
             s ^= s >> 7;
             s ^= s << 17;
-            (s % 10_000) as f64 / 100.0
-        };
-        // Clusters and a far outlier, points in common, a duplicate.
+            (s % 10_000) as f64 * scale / 10_000.0
+        }
+    }
+
+    /// Brute force: the point of an owner that is on nearest to `q`, ties
+    /// to the lower point number.
+    fn scan_nearest(owners: &[Vec<Point>], on: &[bool], q: Point) -> Option<(usize, usize)> {
+        let mut want: Option<(f64, usize, usize)> = None;
+        for (o, ps) in owners.iter().enumerate() {
+            for (k, p) in ps.iter().enumerate() {
+                let d = p.distance_squared(q);
+                if on[o] && want.is_none_or(|(wd, _, _)| d < wd) {
+                    want = Some((d, o, k));
+                }
+            }
+        }
+        want.map(|(_, o, k)| (o, k))
+    }
+
+    /// Brute force: the `k` owners on nearest to `q` by their nearest
+    /// points, ties to the lower point number, `skip` left out.
+    fn scan_k_nearest(
+        owners: &[Vec<Point>],
+        on: &[bool],
+        q: Point,
+        k: usize,
+        skip: usize,
+    ) -> Vec<usize> {
+        let mut want: Vec<(f64, usize, usize)> = Vec::new();
+        let mut id = 0;
+        for (o, ps) in owners.iter().enumerate() {
+            let mut mine: Option<(f64, usize)> = None;
+            for p in ps {
+                let d = p.distance_squared(q);
+                if mine.is_none_or(|(md, _)| d < md) {
+                    mine = Some((d, id));
+                }
+                id += 1;
+            }
+            if let Some((d, i)) = mine.filter(|_| o != skip && on[o]) {
+                want.push((d, i, o));
+            }
+        }
+        want.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        want.iter().take(k).map(|w| w.2).collect()
+    }
+
+    /// Queries around a cloud: its middle, beyond each side and each
+    /// corner by `out` mm, and on one of its points.
+    fn queries(owners: &[Vec<Point>], out: f64) -> Vec<Point> {
+        let all = owners.iter().flatten();
+        let x0 = all.clone().map(|p| p.x).fold(f64::MAX, f64::min);
+        let x1 = all.clone().map(|p| p.x).fold(f64::MIN, f64::max);
+        let y0 = all.clone().map(|p| p.y).fold(f64::MAX, f64::min);
+        let y1 = all.map(|p| p.y).fold(f64::MIN, f64::max);
+        let (mx, my) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
+        let mut qs = vec![Point::new(mx, my), owners[owners.len() / 2][0]];
+        for x in [x0 - out, mx, x1 + out] {
+            for y in [y0 - out, my, y1 + out] {
+                if (x, y) != (mx, my) {
+                    qs.push(Point::new(x, y));
+                }
+            }
+        }
+        qs
+    }
+
+    /// From every query: the k nearest owners for several k, and then
+    /// nearest neighbour from the query, each owner taken switched off,
+    /// until none is left; each answer equal to the scan of every point.
+    fn check_cloud(name: &str, owners: &[Vec<Point>], out: f64) {
+        let mut g = Grid::new(owners);
+        for q in queries(owners, out) {
+            let mut on: Vec<bool> = (0..owners.len()).map(|o| o % 7 != 3).collect();
+            for (o, &b) in on.iter().enumerate() {
+                g.set(o, b);
+            }
+            for k in [1, 2, 8, 12, owners.len() + 5] {
+                let skip = owners.len() / 3;
+                let got = g.k_nearest(q, k, skip);
+                assert_eq!(
+                    got,
+                    scan_k_nearest(owners, &on, q, k, skip),
+                    "{name}: k = {k} from {q:?}"
+                );
+            }
+            // And from points of the cloud itself.
+            for p in owners.iter().step_by(5).map(|ps| ps[ps.len() - 1]) {
+                for k in [1, 3, 8] {
+                    let skip = owners.len() / 3;
+                    let got = g.k_nearest(p, k, skip);
+                    assert_eq!(
+                        got,
+                        scan_k_nearest(owners, &on, p, k, skip),
+                        "{name}: k = {k} from {p:?}"
+                    );
+                }
+            }
+            let mut at = q;
+            let mut taken = 0;
+            while let Some((o, k)) = g.nearest(at) {
+                assert_eq!(
+                    Some((o, k)),
+                    scan_nearest(owners, &on, at),
+                    "{name}: step {taken} from {q:?}"
+                );
+                g.set(o, false);
+                on[o] = false;
+                at = owners[o][k];
+                taken += 1;
+            }
+            assert!(on.iter().all(|&b| !b), "{name}: every owner taken");
+            assert_eq!(taken, (0..owners.len()).filter(|o| o % 7 != 3).count());
+        }
+    }
+
+    /// Clusters, a far outlier, points in common and a duplicate.
+    #[test]
+    fn nearest_equals_the_scan_of_every_point() {
+        let mut rnd = rng(0x2545_f491_4f6c_dd1d, 100.0);
         let mut owners: Vec<Vec<Point>> = (0..300)
             .map(|k| {
-                let n = 1 + k % 4;
-                (0..n).map(|_| Point::new(rnd(), rnd() * 0.3)).collect()
+                (0..1 + k % 4)
+                    .map(|_| Point::new(rnd(), rnd() * 0.3))
+                    .collect()
             })
             .collect();
         owners.push(vec![Point::new(900.0, -400.0)]);
         owners.push(vec![owners[0][0]]);
-        let mut g = Grid::new(&owners);
-        let mut on = vec![true; owners.len()];
-        for o in 0..owners.len() {
-            g.set(o, true);
-        }
-        let mut q = Point::new(-5.0, 3.0);
-        let mut taken = 0;
-        while let Some((o, k)) = g.nearest(q) {
-            let mut want: Option<(f64, usize, usize)> = None;
-            let mut id = 0;
-            for (oo, ps) in owners.iter().enumerate() {
-                for (kk, p) in ps.iter().enumerate() {
-                    let d = p.distance_squared(q);
-                    if on[oo] && want.is_none_or(|(wd, _, _)| d < wd) {
-                        want = Some((d, oo, kk));
-                    }
-                    id += 1;
-                }
-            }
-            assert!(id > 0);
-            let (wd, wo, wk) = want.expect("an owner is on");
-            assert_eq!(owners[o][k].distance_squared(q), wd, "step {taken}");
-            assert_eq!((o, k), (wo, wk), "step {taken}: ties go to the first point");
-            g.set(o, false);
-            on[o] = false;
-            q = owners[o][k];
-            taken += 1;
-        }
-        assert_eq!(taken, owners.len());
-        assert!(on.iter().all(|&b| !b));
+        check_cloud("clusters", &owners, 40.0);
         // Back on: found again from anywhere.
+        let mut g = Grid::new(&owners);
         g.set(owners.len() - 2, true);
         assert_eq!(g.nearest(Point::new(0.0, 0.0)), Some((owners.len() - 2, 0)));
     }
 
-    /// The k nearest owners equal a sort of every owner by its nearest
-    /// point, ties to the lower point number, the skipped owner left out.
+    /// Cells under 1 mm (400 points in 10 × 10 mm), so a search that stops
+    /// a ring too early, or measures rings in the wrong unit, shows.
     #[test]
-    fn k_nearest_equals_the_sorted_scan() {
-        let mut s: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut rnd = move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 4_000) as f64 / 40.0
-        };
+    fn a_dense_cloud_with_cells_under_a_millimetre() {
+        let mut rnd = rng(0x9e37_79b9_7f4a_7c15, 10.0);
         let owners: Vec<Vec<Point>> = (0..200)
             .map(|k| (0..1 + k % 3).map(|_| Point::new(rnd(), rnd())).collect())
             .collect();
+        check_cloud("dense", &owners, 3.0);
+    }
+
+    /// A cloud far from the origin, so cells are counted from the cloud's
+    /// corner and not from (0, 0).
+    #[test]
+    fn a_cloud_far_from_the_origin() {
+        let mut rnd = rng(0x1234_5678_9abc_def1, 100.0);
+        let owners: Vec<Vec<Point>> = (0..150)
+            .map(|k| {
+                (0..1 + k % 2)
+                    .map(|_| Point::new(5000.0 + rnd(), -3000.0 + rnd() * 0.5))
+                    .collect()
+            })
+            .collect();
+        check_cloud("far", &owners, 25.0);
+    }
+
+    /// Every point on one line, across and along: a grid one cell thick.
+    #[test]
+    fn points_on_a_line() {
+        let mut rnd = rng(0x0bad_cafe_f00d_d00d, 80.0);
+        let row: Vec<Vec<Point>> = (0..120).map(|_| vec![Point::new(rnd(), 7.0)]).collect();
+        check_cloud("row", &row, 10.0);
+        let column: Vec<Vec<Point>> = (0..120).map(|_| vec![Point::new(-2.0, rnd())]).collect();
+        check_cloud("column", &column, 10.0);
+    }
+
+    /// Two points as far from the query, the lower-numbered one in a cell
+    /// the search reaches later: the lower number still wins.
+    #[test]
+    fn ties_go_to_the_lower_point_number() {
+        let mut owners: Vec<Vec<Point>> = (0..40)
+            .map(|k| {
+                vec![Point::new(
+                    (k % 8) as f64 * 10.0,
+                    (k / 8) as f64 * 10.0 + 60.0,
+                )]
+            })
+            .collect();
+        // Owner 0 above the query, owner 1 below it, 20 mm each way.
+        owners[0] = vec![Point::new(35.0, 45.0)];
+        owners[1] = vec![Point::new(35.0, 5.0)];
+        let q = Point::new(35.0, 25.0);
         let mut g = Grid::new(&owners);
         for o in 0..owners.len() {
-            g.set(o, o % 7 != 3);
+            g.set(o, true);
         }
-        for (qi, q) in [
-            Point::new(50.0, 50.0),
-            Point::new(-30.0, 120.0),
-            owners[5][0],
-        ]
-        .into_iter()
-        .enumerate()
-        {
-            for k in [1, 8, 12, 500] {
-                let mut want: Vec<(f64, usize, usize)> = Vec::new();
-                let mut id = 0;
-                for (o, ps) in owners.iter().enumerate() {
-                    let mut mine: Option<(f64, usize)> = None;
-                    for p in ps {
-                        let d = p.distance_squared(q);
-                        if mine.is_none_or(|(md, _)| d < md) {
-                            mine = Some((d, id));
-                        }
-                        id += 1;
-                    }
-                    if o != 5 && o % 7 != 3 {
-                        let (d, i) = mine.expect("every owner has a point");
-                        want.push((d, i, o));
-                    }
-                }
-                want.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                let want: Vec<usize> = want.iter().take(k).map(|w| w.2).collect();
-                assert_eq!(g.k_nearest(q, k, 5), want, "query {qi}, k = {k}");
-            }
-        }
+        assert_eq!(g.nearest(q), Some((0, 0)));
+        assert_eq!(g.k_nearest(q, 2, 99), vec![0, 1]);
+        assert_eq!(g.k_nearest(q, 1, 99), vec![0]);
     }
 
     #[test]
     fn an_empty_grid_has_no_nearest_point() {
         let g = Grid::new(&[]);
         assert_eq!(g.nearest(Point::new(1.0, 2.0)), None);
+        assert_eq!(g.k_nearest(Point::new(1.0, 2.0), 3, 0), Vec::<usize>::new());
         let mut g = Grid::new(&[vec![Point::new(3.0, 3.0)]]);
         assert_eq!(g.nearest(Point::new(1.0, 2.0)), None);
         g.set(0, true);
         assert_eq!(g.nearest(Point::new(1.0, 2.0)), Some((0, 0)));
+        assert_eq!(g.k_nearest(Point::new(1.0, 2.0), 0, 5), Vec::<usize>::new());
+        assert_eq!(g.k_nearest(Point::new(1.0, 2.0), 2, 5), vec![0]);
+        assert_eq!(g.k_nearest(Point::new(1.0, 2.0), 2, 0), Vec::<usize>::new());
     }
 }
