@@ -477,13 +477,13 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
         let t = planner.travel(&seq, start, &free);
         (seq, t, greedy)
     };
-    // Both on the cores at once, with the lower bound; the per-part tour
-    // is kept unless the joined one is shorter, so the result does not
-    // depend on the threads.
-    let ((part, (joint, joint_mm, greedy_mm)), lower_bound_mm) = rayon::join(
-        || rayon::join(per_part, joined),
-        || bound::lower_bound(&nodes, start),
-    );
+    // Both on the cores at once, with the lower bound: the joined tour
+    // (about half the work on a large sheet) on one, the per-part tour
+    // and the bound on the other. The per-part tour is kept unless the
+    // joined one is shorter, so the result does not depend on the threads.
+    let ((joint, joint_mm, greedy_mm), (part, lower_bound_mm)) = rayon::join(joined, || {
+        rayon::join(per_part, || bound::lower_bound(&nodes, start))
+    });
     let (chosen, travel_mm) = if joint_mm < part.1 - GAIN_MM {
         (as_pairs(&joint), joint_mm)
     } else {
