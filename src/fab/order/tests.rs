@@ -316,3 +316,46 @@ fn the_lower_bound_is_the_spanning_tree_of_the_entry_points() {
         bound::lower_bound(&nodes, start)
     );
 }
+
+/// The reference oscillator's plans as the report gives them: tool-up
+/// travel, the nearest-neighbour tour across parts before the moves, and
+/// the lower bound, mm; on one sheet (where the tour part by part wins) and
+/// on six copies side by side (where the tour across parts wins).
+#[test]
+fn the_reference_plans_travel_what_the_report_says() {
+    use crate::build::build;
+    use crate::fab::{plan_many, Profile};
+    use crate::input::Design;
+    use crate::sheet::Sheet;
+    use kurbo::{Affine, Vec2};
+    let sheet = build(&Design::reference()).unwrap().sheet;
+    let bb = sheet.bounding_box();
+    let copies: Vec<Sheet> = (0..6)
+        .map(|k| {
+            let (c, r) = ((k % 3) as f64, (k / 3) as f64);
+            sheet.transformed(Affine::translate(Vec2::new(
+                c * (bb.width() + 5.0) - bb.x0,
+                r * (bb.height() + 5.0) - bb.y0,
+            )))
+        })
+        .collect();
+    for (profile, n, want) in [
+        ("plain", 1, [364.335, 437.930, 114.150]),
+        ("laser", 1, [567.379, 669.998, 255.526]),
+        ("laser", 6, [3900.786, 4585.943, 1509.905]),
+    ] {
+        let refs: Vec<&Sheet> = copies.iter().take(n).collect();
+        let s = plan_many(&refs, &Profile::built_in(profile).unwrap())
+            .unwrap()
+            .stats;
+        let got = [
+            s.travel_length_mm,
+            s.travel_greedy_mm,
+            s.travel_lower_bound_mm,
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-3, "{profile}, {n} copies: {got:?}");
+        }
+        assert_eq!(s.precedence_violations, 0);
+    }
+}
