@@ -339,15 +339,26 @@ fn the_reference_plans_travel_what_the_report_says() {
             )))
         })
         .collect();
+    // Outlines cut as open pieces between holding tabs.
+    let tabbed = Profile {
+        tabs: 2,
+        ..Profile::built_in("laser").unwrap()
+    };
     for (profile, n, want) in [
         ("plain", 1, [364.335, 437.930, 114.150]),
         ("laser", 1, [567.379, 669.998, 255.526]),
         ("laser", 6, [3900.786, 4585.943, 1509.905]),
+        // Scores and marks before any cut.
+        ("blade", 1, [842.101, 1040.401, 294.295]),
+        ("tabbed", 1, [611.068, 733.148, 408.751]),
     ] {
         let refs: Vec<&Sheet> = copies.iter().take(n).collect();
-        let s = plan_many(&refs, &Profile::built_in(profile).unwrap())
-            .unwrap()
-            .stats;
+        let prof = if profile == "tabbed" {
+            tabbed.clone()
+        } else {
+            Profile::built_in(profile).unwrap()
+        };
+        let s = plan_many(&refs, &prof).unwrap().stats;
         let got = [
             s.travel_length_mm,
             s.travel_greedy_mm,
@@ -357,5 +368,68 @@ fn the_reference_plans_travel_what_the_report_says() {
             assert!((g - w).abs() < 1e-3, "{profile}, {n} copies: {got:?}");
         }
         assert_eq!(s.precedence_violations, 0);
+    }
+}
+
+/// The point that places an item under an outline is the midpoint of its
+/// first segment along the segment: the chord's for a line, the arc's for
+/// an arc (bulge × half the chord off the chord, to the right of a
+/// counter-clockwise arc's way), whatever the sweep; a lone point is itself.
+#[test]
+fn an_item_is_placed_by_the_midpoint_of_its_first_segment() {
+    use crate::geom::Vertex;
+    // From (-5, 5) up to (-5, 15): chord 10 mm, midpoint (-5, 10).
+    let arc = |bulge: f64| FabPath {
+        vertices: vec![
+            Vertex {
+                p: Point::new(-5.0, 5.0),
+                bulge,
+            },
+            Vertex {
+                p: Point::new(-5.0, 15.0),
+                bulge: 0.0,
+            },
+        ],
+        closed: false,
+    };
+    for (bulge, x) in [
+        (0.0, -5.0),
+        (0.5, -2.5),
+        (-0.5, -7.5),
+        (1.0, 0.0),
+        (-1.0, -10.0),
+        (1.6, 3.0),
+        (-1.6, -13.0),
+    ] {
+        let p = probe(&arc(bulge));
+        assert!(
+            (p - Point::new(x, 10.0)).hypot() < 1e-9,
+            "bulge {bulge}: {p:?}"
+        );
+    }
+    let dot = FabPath {
+        vertices: vec![Vertex {
+            p: Point::new(2.0, 3.0),
+            bulge: 0.0,
+        }],
+        closed: false,
+    };
+    assert_eq!(probe(&dot), Point::new(2.0, 3.0));
+    // An arc from outside a 20 mm square whose middle alone is inside it
+    // is cut before the square, though the head, starting by the square's
+    // far corner, meets the square first; bulging the other way (all
+    // outside) it is cut after.
+    for (bulge, arc_first) in [(1.6, true), (-1.6, false)] {
+        let items = vec![
+            item(
+                FabPath::closed(Contour::rect(0.0, 0.0, 20.0, 20.0)),
+                Layer::CutOuter,
+            ),
+            item(arc(bulge), Layer::CutInner),
+        ];
+        let o = order(items, &[], Point::new(30.0, 30.0), false);
+        let first = o.items[0].layer;
+        assert_eq!(first == Layer::CutInner, arc_first, "bulge {bulge}");
+        assert_eq!(o.precedence_violations, 0);
     }
 }
