@@ -190,7 +190,7 @@ fn probe(p: &FabPath) -> Point {
     };
     match s.arc_center_radius() {
         // The arc's midpoint: along the bisector of the chord.
-        Some((c, r)) if s.bulge != 0.0 => {
+        Some((c, r)) => {
             let m = s.a.midpoint(s.b);
             let d = m - c;
             let len = d.hypot();

@@ -319,8 +319,9 @@ fn the_lower_bound_is_the_spanning_tree_of_the_entry_points() {
 
 /// The reference oscillator's plans as the report gives them: tool-up
 /// travel, the nearest-neighbour tour across parts before the moves, and
-/// the lower bound, mm; on one sheet (where the tour part by part wins) and
-/// on six copies side by side (where the tour across parts wins).
+/// the lower bound, mm; on one sheet and on six copies side by side (the
+/// tour part by part wins on both; see the nested panel below for the
+/// tour across parts).
 #[test]
 fn the_reference_plans_travel_what_the_report_says() {
     use crate::build::build;
@@ -407,6 +408,15 @@ fn an_item_is_placed_by_the_midpoint_of_its_first_segment() {
             "bulge {bulge}: {p:?}"
         );
     }
+    // Half circles on a slanted chord, from (0, 0) to (6, 8): radius 5
+    // about (3, 4), the middle a quarter turn from the start.
+    for (bulge, want) in [(1.0, Point::new(7.0, 1.0)), (-1.0, Point::new(-1.0, 7.0))] {
+        let mut half = arc(bulge);
+        half.vertices[0].p = Point::ZERO;
+        half.vertices[1].p = Point::new(6.0, 8.0);
+        let p = probe(&half);
+        assert!((p - want).hypot() < 1e-9, "bulge {bulge}: {p:?}");
+    }
     let dot = FabPath {
         vertices: vec![Vertex {
             p: Point::new(2.0, 3.0),
@@ -432,4 +442,73 @@ fn an_item_is_placed_by_the_midpoint_of_its_first_segment() {
         assert_eq!(first == Layer::CutInner, arc_first, "bulge {bulge}");
         assert_eq!(o.precedence_violations, 0);
     }
+}
+
+/// The travel the report gives is the travel of the order the files hold:
+/// from the start to each path's first vertex, and on from its last (a
+/// closed path's first again), so every closed path starts where the tour
+/// enters it and every open one runs the way the tour runs it.
+#[test]
+fn the_reported_travel_is_the_travel_of_the_paths_as_ordered() {
+    let mut next = xorshift(0x0123_4567_89ab_cdef);
+    let mut items = Vec::new();
+    for _ in 0..5 {
+        let (x, y) = (200.0 * next(), 200.0 * next());
+        items.push(item(
+            FabPath::closed(Contour::rect(x, y, 20.0, 20.0)),
+            Layer::CutOuter,
+        ));
+        items.push(item(
+            FabPath::closed(Contour::rect(x + 3.0 + 10.0 * next(), y + 4.0, 3.0, 2.0)),
+            Layer::CutInner,
+        ));
+        let a = Point::new(x + 2.0, y + 10.0 + 5.0 * next());
+        let b = Point::new(x + 18.0, y + 12.0);
+        items.push(item(FabPath::line(a, b), Layer::CutInner));
+    }
+    let start = Point::new(210.0, 5.0);
+    let o = order(items, &[], start, false);
+    let mut at = start;
+    let mut travel = 0.0;
+    for it in &o.items {
+        travel += at.distance(it.path.start());
+        at = if it.path.closed {
+            it.path.start()
+        } else {
+            it.path.end()
+        };
+    }
+    assert!(
+        (travel - o.travel_mm).abs() < 1e-9,
+        "{travel} against {}",
+        o.travel_mm
+    );
+    assert_eq!(o.precedence_violations, 0);
+}
+
+/// Three copies nested on one 300 × 300 sheet as `cutfold panel` places
+/// them (turned and interlocked): the tour across parts is the shorter
+/// there, and its figures are pinned.
+#[test]
+fn a_nested_panel_takes_the_tour_across_parts() {
+    use crate::build::build;
+    use crate::fab::{plan_many, Profile};
+    use crate::input::Design;
+    let sheet = build(&Design::reference()).unwrap().sheet;
+    let panel =
+        crate::panel::place_shapes(std::slice::from_ref(&sheet), 3, (300.0, 300.0), 3.0).unwrap();
+    assert_eq!(panel.stocks.len(), 1);
+    let refs: Vec<&crate::sheet::Sheet> = panel.stocks[0].sheets.iter().collect();
+    let s = plan_many(&refs, &Profile::built_in("laser").unwrap())
+        .unwrap()
+        .stats;
+    let got = [
+        s.travel_length_mm,
+        s.travel_greedy_mm,
+        s.travel_lower_bound_mm,
+    ];
+    for (g, w) in got.iter().zip([1808.174, 2084.122, 748.973]) {
+        assert!((g - w).abs() < 1e-3, "{got:?}");
+    }
+    assert_eq!(s.precedence_violations, 0);
 }
