@@ -106,3 +106,24 @@ fn perforations_are_whole_dashes_centred_inside_the_margins() {
     // A fold shorter than both margins gets no dash at all.
     assert!(perforation(Point::new(0.0, 0.0), Point::new(1.5, 0.0), &prof, false).is_empty());
 }
+
+/// Lines the tool does not make (the plain profile's folds, drawn) come
+/// after everything it makes, grouped in the layer order the files use.
+#[test]
+fn drawn_lines_follow_the_cuts_in_layer_order() {
+    let p = reference_plan("plain");
+    let first_info = p
+        .items
+        .iter()
+        .position(|it| it.op == Op::Info)
+        .expect("the plain profile draws its folds");
+    assert!(p.items[first_info..].iter().all(|it| it.op == Op::Info));
+    let rank = |l: Layer| LAYER_ORDER.iter().position(|&m| m == l).unwrap();
+    let ranks: Vec<usize> = p.items[first_info..]
+        .iter()
+        .map(|it| rank(it.layer))
+        .collect();
+    assert!(ranks.windows(2).all(|w| w[0] <= w[1]), "{ranks:?}");
+    // More than one layer, so the grouping is seen.
+    assert!(ranks.first() < ranks.last(), "{ranks:?}");
+}

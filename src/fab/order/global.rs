@@ -12,13 +12,13 @@
 //! positions: an item's outlines are the members of every container that
 //! holds it, and a move can only break pairs it carries across each other.
 
+use super::grid::Grid;
 use super::tour::Planner;
 use super::{Container, End, Node, Unit, GAIN_MM, OR_RUN};
+use kurbo::Point;
 
 /// Neighbours per path in the search over the joined tour.
 const NEIGHBOURS: usize = 8;
-use super::grid::Grid;
-use kurbo::Point;
 
 /// Longest reversal a 2-opt move makes: a reversal costs its length, and
 /// longer ones almost never keep the precedence on a panel (1,000 rather
@@ -69,11 +69,11 @@ impl Prec {
 
 impl Planner<'_> {
     /// Or-opt and 2-opt over `seq` (nodes only, from `head` to a free end)
-    /// keeping the precedence of `prec`; returns whether anything moved.
-    pub(super) fn improve_joined(&self, seq: &mut [Unit], head: Point, prec: &Prec) -> bool {
+    /// keeping the precedence of `prec`.
+    pub(super) fn improve_joined(&self, seq: &mut [Unit], head: Point, prec: &Prec) {
         let n = seq.len();
         if n < 3 {
-            return false;
+            return;
         }
         let end = End { via: &[], to: None };
         let node = |u: &Unit| match *u {
@@ -112,7 +112,6 @@ impl Planner<'_> {
         for (p, u) in seq.iter().enumerate() {
             pos[node(u)] = p;
         }
-        let mut any = false;
         for _ in 0..GLOBAL_ROUNDS {
             let mut improved = false;
             // 2-opt: reverse seq[i..=j] (j == i flips one open path).
@@ -160,12 +159,10 @@ impl Planner<'_> {
             if self.repick(seq, head, &end) {
                 improved = true;
             }
-            any |= improved;
             if !improved {
                 break;
             }
         }
-        any
     }
 
     /// Whether reversing seq[i..=j] keeps every pair: no two paths of the

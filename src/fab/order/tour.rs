@@ -1,5 +1,5 @@
 //! The tour of one level: units, their entry points, nearest neighbour
-//! over an R-tree, and the recursion into blocks.
+//! over a grid of entry points, and the recursion into blocks.
 
 use super::grid::Grid;
 use super::{Container, End, Node, Unit};
