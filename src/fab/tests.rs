@@ -33,13 +33,6 @@ fn everything_inside_an_outline_is_cut_before_it() {
             if it.what == What::Outline || it.op == Op::Info {
                 continue;
             }
-            // Known gap: on the boxed frame the laser plan cuts one fold's
-            // last perforation dashes after the outline that holds them
-            // (the planner's own count says 0); holes, marks and scores
-            // are held to the rule here until that is fixed.
-            if it.what == What::Perforation {
-                continue;
-            }
             let mid = it.path.start();
             for (o, c) in &outlines {
                 // Strictly inside: a dash that ends on the outline (a fold
