@@ -140,15 +140,18 @@ impl Grid {
         }
     }
 
-    /// The point of an owner that is on nearest to `q`, as (owner, index
-    /// within the owner); ties go to the lower point number, so the answer
-    /// does not depend on the search order.
-    pub(super) fn nearest(&self, q: Point) -> Option<(usize, usize)> {
-        if self.live_owners == 0 {
-            return None;
-        }
+    /// Ring search from `q`: every point of an owner that is on, ring by
+    /// ring of cells around `q`'s cell (`visit(state, point, owner)`),
+    /// until `enough(state, d²)` says so, `d²` being the squared distance
+    /// every point beyond the ring is at least, mm².
+    fn search<S>(
+        &self,
+        q: Point,
+        state: &mut S,
+        visit: impl Fn(&mut S, u32, usize),
+        enough: impl Fn(&S, f64) -> bool,
+    ) {
         let (cx, cy) = self.cell_of(q);
-        let mut best: Option<(f64, u32)> = None;
         let reach = self.nx.max(self.ny);
         for r in 0..=reach {
             // The cells at Chebyshev distance r from (cx, cy).
@@ -161,12 +164,9 @@ impl Grid {
                     let c = y * self.nx + x;
                     if self.live[c] > 0 {
                         for &i in &self.ids[self.start[c] as usize..self.start[c + 1] as usize] {
-                            if !self.on[self.owner[i as usize] as usize] {
-                                continue;
-                            }
-                            let d = self.pts[i as usize].distance_squared(q);
-                            if best.is_none_or(|(bd, bi)| d < bd || (d == bd && i < bi)) {
-                                best = Some((d, i));
+                            let o = self.owner[i as usize] as usize;
+                            if self.on[o] {
+                                visit(state, i, o);
                             }
                         }
                     }
@@ -180,10 +180,31 @@ impl Grid {
             }
             // Every point beyond ring r is at least r cells away.
             let bound = r as f64 * self.cell_mm;
-            if best.is_some_and(|(d, _)| d <= bound * bound) {
+            if enough(state, bound * bound) {
                 break;
             }
         }
+    }
+
+    /// The point of an owner that is on nearest to `q`, as (owner, index
+    /// within the owner); ties go to the lower point number, so the answer
+    /// does not depend on the search order.
+    pub(super) fn nearest(&self, q: Point) -> Option<(usize, usize)> {
+        if self.live_owners == 0 {
+            return None;
+        }
+        let mut best: Option<(f64, u32)> = None;
+        self.search(
+            q,
+            &mut best,
+            |best, i, _| {
+                let d = self.pts[i as usize].distance_squared(q);
+                if best.is_none_or(|(bd, bi)| d < bd || (d == bd && i < bi)) {
+                    *best = Some((d, i));
+                }
+            },
+            |best, bound_sq| best.is_some_and(|(d, _)| d <= bound_sq),
+        );
         best.map(|(_, i)| {
             (
                 self.owner[i as usize] as usize,
@@ -196,53 +217,33 @@ impl Grid {
     /// point), nearest first, leaving out `skip`; ties go to the lower
     /// point number.
     pub(super) fn k_nearest(&self, q: Point, k: usize, skip: usize) -> Vec<usize> {
-        // (squared distance, point, owner), sorted; at most k, one per owner.
-        let mut best: Vec<(f64, u32, usize)> = Vec::with_capacity(k + 1);
         if k == 0 {
             return Vec::new();
         }
-        let (cx, cy) = self.cell_of(q);
-        let reach = self.nx.max(self.ny);
-        for r in 0..=reach {
-            let (lo_y, hi_y) = (cy as isize - r as isize, cy + r);
-            let (lo_x, hi_x) = (cx as isize - r as isize, cx + r);
-            for y in lo_y.max(0) as usize..=hi_y.min(self.ny - 1) {
-                let edge_row = y as isize == lo_y || y == hi_y;
-                let mut x = lo_x.max(0) as usize;
-                while x <= hi_x.min(self.nx - 1) {
-                    let c = y * self.nx + x;
-                    if self.live[c] > 0 {
-                        for &i in &self.ids[self.start[c] as usize..self.start[c + 1] as usize] {
-                            let o = self.owner[i as usize] as usize;
-                            if o == skip || !self.on[o] {
-                                continue;
-                            }
-                            let key = (self.pts[i as usize].distance_squared(q), i);
-                            if let Some(at) = best.iter().position(|b| b.2 == o) {
-                                if key >= (best[at].0, best[at].1) {
-                                    continue;
-                                }
-                                best.remove(at);
-                            } else if best.len() == k && key >= (best[k - 1].0, best[k - 1].1) {
-                                continue;
-                            }
-                            let at = best.partition_point(|b| (b.0, b.1) < key);
-                            best.insert(at, (key.0, key.1, o));
-                            best.truncate(k);
-                        }
-                    }
-                    if edge_row || x == hi_x {
-                        x += 1;
-                    } else {
-                        x = hi_x.min(self.nx - 1).max(x + 1);
-                    }
+        // (squared distance, point, owner), sorted; at most k, one per owner.
+        let mut best: Vec<(f64, u32, usize)> = Vec::with_capacity(k + 1);
+        self.search(
+            q,
+            &mut best,
+            |best, i, o| {
+                if o == skip {
+                    return;
                 }
-            }
-            let bound = r as f64 * self.cell_mm;
-            if best.len() == k && best[k - 1].0 <= bound * bound {
-                break;
-            }
-        }
+                let key = (self.pts[i as usize].distance_squared(q), i);
+                if let Some(at) = best.iter().position(|b| b.2 == o) {
+                    if key >= (best[at].0, best[at].1) {
+                        return;
+                    }
+                    best.remove(at);
+                } else if best.len() == k && key >= (best[k - 1].0, best[k - 1].1) {
+                    return;
+                }
+                let at = best.partition_point(|b| (b.0, b.1) < key);
+                best.insert(at, (key.0, key.1, o));
+                best.truncate(k);
+            },
+            |best, bound_sq| best.len() == k && best[k - 1].0 <= bound_sq,
+        );
         best.into_iter().map(|b| b.2).collect()
     }
 }
