@@ -112,3 +112,29 @@ impl FabPath {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_an_open_straight_segment_is_written_as_a_line() {
+        // The DXF writer emits a LINE for these and a polyline for the rest,
+        // so an arc or a square written as a LINE would lose its shape.
+        let (a, b) = (Point::new(0.0, 0.0), Point::new(10.0, 0.0));
+        assert!(FabPath::line(a, b).is_straight_line());
+        let mut arc = FabPath::line(a, b);
+        arc.vertices[0].bulge = 0.5;
+        assert!(!arc.is_straight_line());
+        let mut bent = FabPath::line(a, b);
+        bent.vertices.push(Vertex {
+            p: Point::new(10.0, 5.0),
+            bulge: 0.0,
+        });
+        assert!(!bent.is_straight_line());
+        let mut shut = FabPath::line(a, b);
+        shut.closed = true;
+        assert!(!shut.is_straight_line());
+        assert!(!FabPath::closed(Contour::rect(0.0, 0.0, 1.0, 1.0)).is_straight_line());
+    }
+}

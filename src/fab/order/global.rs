@@ -29,16 +29,19 @@ const GLOBAL_ROUNDS: usize = 3;
 
 /// The precedence pairs of the tour's nodes.
 pub(super) struct Prec {
-    /// `later[k]`: nodes that must run after node `k` (the members of every
-    /// container that holds it, up the tree).
+    /// `later[k]`: nodes of `k`'s phase that must run after node `k` (the
+    /// members of every container that holds it, up the tree).
     later: Vec<Vec<usize>>,
-    /// `earlier[k]`: nodes that must run before node `k` (for a container
-    /// member, everything it holds).
+    /// `earlier[k]`: nodes of `k`'s phase that must run before node `k`
+    /// (for a container member, everything it holds).
     earlier: Vec<Vec<usize>>,
 }
 
 impl Prec {
-    /// The pairs of `nodes` under `conts`.
+    /// The pairs of `nodes` under `conts`, within each phase. A pair across
+    /// phases is a mark held by an outline (containers are closed cuts),
+    /// and every mark runs in the phase before every cut, so the phase
+    /// order keeps it: the moves, which stay within a phase, never see it.
     pub(super) fn new(nodes: &[Node], conts: &[Container]) -> Prec {
         let mut later: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
         let mut earlier: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
@@ -56,7 +59,7 @@ impl Prec {
             cs.dedup();
             for c in cs {
                 for &m in &conts[c].members {
-                    if m != k {
+                    if m != k && nodes[m].phase == n.phase {
                         later[k].push(m);
                         earlier[m].push(k);
                     }
@@ -166,7 +169,9 @@ impl Planner<'_> {
     }
 
     /// Whether reversing seq[i..=j] keeps every pair: no two paths of the
-    /// span are a pair.
+    /// span are a pair. The tour keeps every pair at all times, so what a
+    /// path of the span must precede lies after it: past `j`, or in the
+    /// span.
     fn may_reverse(
         &self,
         seq: &[Unit],
@@ -176,11 +181,9 @@ impl Planner<'_> {
         prec: &Prec,
         node: &dyn Fn(&Unit) -> usize,
     ) -> bool {
-        seq[i..=j].iter().all(|u| {
-            prec.later[node(u)]
-                .iter()
-                .all(|&m| pos[m] < i || pos[m] > j)
-        })
+        seq[i..=j]
+            .iter()
+            .all(|u| prec.later[node(u)].iter().all(|&m| pos[m] > j))
     }
 
     /// Tries to move seq[i..i+len] next to a neighbour, keeping the
@@ -205,10 +208,8 @@ impl Planner<'_> {
         if gain <= GAIN_MM {
             return false;
         }
-        // A reversed run must hold no pair inside it (asked only when a
-        // reversed insertion would gain).
-        let rev_ok = std::cell::OnceCell::new();
-        let rev_ok = || *rev_ok.get_or_init(|| self.may_reverse(seq, pos, i, last, prec, node));
+        // A run reversed into place keeps its pairs too: may_move refuses
+        // every run that holds a pair, whichever way it goes in.
         let near = nbrs[node(&seq[i])]
             .iter()
             .chain(nbrs[node(&seq[last])].iter())
@@ -222,7 +223,7 @@ impl Planner<'_> {
             &end,
             (ei, xl),
             gain,
-            |q, r| (!r || rev_ok()) && self.may_move(seq, pos, i, last, q, prec, node),
+            |q, _| self.may_move(seq, pos, i, last, q, prec, node),
         );
         let Some((_, q, rev)) = best else {
             return false;
@@ -248,7 +249,12 @@ impl Planner<'_> {
     }
 
     /// Whether moving the run seq[i..=last] to before position `q` keeps
-    /// every pair it carries across the paths in between.
+    /// every pair it carries across the paths in between. The tour keeps
+    /// every pair at all times, so what a path of the run must precede
+    /// lies after it, and what it must follow lies before it. A run that
+    /// holds both paths of a pair is refused (one of them is inside the
+    /// run, neither past `q` nor before it): moving it whole would keep the
+    /// pair, but such runs are short and the check stays one comparison.
     #[allow(clippy::too_many_arguments)]
     fn may_move(
         &self,
@@ -264,10 +270,10 @@ impl Planner<'_> {
             let k = node(u);
             if q > last {
                 // Forward past seq[last+1..q]: nothing it must precede there.
-                prec.later[k].iter().all(|&m| pos[m] >= q || pos[m] < i)
+                prec.later[k].iter().all(|&m| pos[m] >= q)
             } else {
                 // Back past seq[q..i]: nothing it must follow there.
-                prec.earlier[k].iter().all(|&m| pos[m] < q || pos[m] > last)
+                prec.earlier[k].iter().all(|&m| pos[m] < q)
             }
         })
     }

@@ -432,16 +432,7 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
         let mut out = Vec::with_capacity(nodes.len());
         let mut head = start;
         for &ph in phases {
-            planner.level(
-                &top_leaves,
-                &top_inner,
-                &[],
-                ph,
-                &mut head,
-                None,
-                true,
-                &mut out,
-            );
+            planner.level(&top_leaves, &top_inner, &[], ph, &mut head, None, &mut out);
         }
         let mut seq: Vec<Unit> = out
             .iter()
@@ -454,7 +445,7 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
                 break;
             }
         }
-        let t = planner.travel(&seq, start, &free);
+        let t = planner.travel(&seq, start);
         (seq, t)
     };
     // Across parts: nearest neighbour over every path at once under the
@@ -469,12 +460,12 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
             // Each phase from where the one before ended.
             let h = head;
             let mut p = planner.nearest_joined(ph, &mut head, &prec, &mut done);
-            greedy += planner.travel(&p, h, &free);
+            greedy += planner.travel(&p, h);
             planner.improve_joined(&mut p, h, &prec);
             head = p.last().map_or(h, |u| planner.exit(u));
             seq.extend(p);
         }
-        let t = planner.travel(&seq, start, &free);
+        let t = planner.travel(&seq, start);
         (seq, t, greedy)
     };
     // Both on the cores at once, with the lower bound: the joined tour

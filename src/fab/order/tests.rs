@@ -512,3 +512,77 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     }
     assert_eq!(s.precedence_violations, 0);
 }
+
+#[test]
+fn a_hole_by_the_corner_the_outline_starts_at_is_still_cut_first() {
+    // A 100 × 4 mm strip with a 2 mm hole near its left end, a free line
+    // below the strip's middle, the head left of the strip. Cutting the
+    // strip first (from the corner by the head), then the hole, then the
+    // line is 6 mm shorter than the best order that keeps the hole first:
+    // a reversal of the first two, the hole moved past the strip, or the
+    // strip moved before the hole would each gain. The plan takes none.
+    let strip = item(
+        FabPath::closed(Contour::rect(0.0, 0.0, 100.0, 4.0)),
+        Layer::CutOuter,
+    );
+    let hole = item(
+        FabPath::closed(Contour::rect(3.0, 1.0, 2.0, 2.0)),
+        Layer::CutInner,
+    );
+    let line = item(
+        FabPath::line(Point::new(50.0, -3.0), Point::new(52.0, -3.0)),
+        Layer::FoldValley,
+    );
+    let start = Point::new(-10.0, 0.0);
+    let o = order(vec![strip, hole, line], &[], start, false);
+    assert_eq!(o.precedence_violations, 0);
+    let layers: Vec<Layer> = o.items.iter().map(|i| i.layer).collect();
+    assert_eq!(
+        layers,
+        vec![Layer::CutInner, Layer::CutOuter, Layer::FoldValley]
+    );
+    // Head to the hole's corner (3, 1), on to the strip's corner (0, 0),
+    // round the strip and on to the line.
+    let starts: Vec<Point> = o.items.iter().map(|i| i.path.start()).collect();
+    assert_eq!(
+        starts,
+        vec![Point::new(3.0, 1.0), Point::ZERO, Point::new(50.0, -3.0)]
+    );
+    let want = start.distance(Point::new(3.0, 1.0))
+        + Point::new(3.0, 1.0).distance(Point::ZERO)
+        + Point::ZERO.distance(Point::new(50.0, -3.0));
+    assert!(
+        (o.travel_mm - want).abs() < 1e-9,
+        "{} vs {want}",
+        o.travel_mm
+    );
+}
+
+#[test]
+fn a_sheet_with_nothing_to_mark_plans_the_same_with_marks_first() {
+    // The blade profile runs marks before cuts; a sheet of cuts only has an
+    // empty marking phase, and its plan is the plan without that phase.
+    let items = || {
+        vec![
+            item(
+                FabPath::closed(Contour::rect(0.0, 0.0, 20.0, 20.0)),
+                Layer::CutOuter,
+            ),
+            item(
+                FabPath::closed(Contour::rect(5.0, 5.0, 3.0, 3.0)),
+                Layer::CutInner,
+            ),
+            item(
+                FabPath::line(Point::new(30.0, 0.0), Point::new(30.0, 10.0)),
+                Layer::FoldValley,
+            ),
+        ]
+    };
+    let plain = order(items(), &[], Point::ZERO, false);
+    let marks = order(items(), &[], Point::ZERO, true);
+    assert_eq!(marks.precedence_violations, 0);
+    assert_eq!(marks.items.len(), 3);
+    assert_eq!(marks.travel_mm.to_bits(), plain.travel_mm.to_bits());
+    let starts = |o: &Ordered| -> Vec<Point> { o.items.iter().map(|i| i.path.start()).collect() };
+    assert_eq!(starts(&marks), starts(&plain));
+}

@@ -140,15 +140,16 @@ impl Planner<'_> {
         out
     }
 
-    /// Travel of a level's sequence from `head`, with the cost of its end.
-    pub(super) fn travel(&self, seq: &[Unit], head: Point, end: &End) -> f64 {
+    /// Tool-up travel of a whole tour from `head`, ending where its last
+    /// unit leaves, mm.
+    pub(super) fn travel(&self, seq: &[Unit], head: Point) -> f64 {
         let mut h = head;
         let mut t = 0.0;
         for u in seq {
             t += h.distance(self.entry(u));
             h = self.exit(u);
         }
-        t + end.cost(h)
+        t
     }
 
     /// Orders a level (the contents of a container, or the whole sheet)
@@ -163,7 +164,6 @@ impl Planner<'_> {
         phase: u8,
         head: &mut Point,
         target: Option<Point>,
-        search: bool,
         out: &mut Vec<(usize, usize)>,
     ) {
         let units = self.units(leaves, inner, phase);
@@ -183,9 +183,7 @@ impl Planner<'_> {
             to: target,
         };
         let mut seq = self.nearest_neighbour(units, *head);
-        if search {
-            self.improve(&mut seq, *head, &end);
-        }
+        self.improve(&mut seq, *head, &end);
         // Blocks are ordered inside independently: each from where the
         // unit before it leaves (its end, for a block) to where the next
         // one starts, on all cores; the pieces join in tour order.
@@ -205,7 +203,7 @@ impl Planner<'_> {
                     let next = seq.get(k + 1).map(|u| self.entry(u)).or(target);
                     let c = &self.conts[cont];
                     self.level(
-                        &c.leaves, &c.inner, &c.members, phase, &mut h, next, search, &mut local,
+                        &c.leaves, &c.inner, &c.members, phase, &mut h, next, &mut local,
                     );
                 }
             }
@@ -227,7 +225,7 @@ impl Planner<'_> {
                                 .iter()
                                 .flat_map(|&m| self.nodes[m].pts.iter().copied())
                                 .min_by(|a, b| a.distance(to).total_cmp(&b.distance(to)))
-                                .unwrap_or_else(|| self.exit(&seq[k - 1]))
+                                .expect("a container has a member")
                         }
                         Some(u) => self.exit(&u),
                     };
@@ -253,13 +251,11 @@ impl Planner<'_> {
             .map(|&node| Unit::Node { node, e: 0 })
             .collect();
         let mut seq = self.nearest_neighbour(units, *head);
-        if search || seq.len() == 1 {
-            let end = End {
-                via: &[],
-                to: target,
-            };
-            self.improve(&mut seq, *head, &end);
-        }
+        let end = End {
+            via: &[],
+            to: target,
+        };
+        self.improve(&mut seq, *head, &end);
         for u in &seq {
             if let Unit::Node { node, e } = *u {
                 out.push((node, e));
