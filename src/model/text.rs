@@ -167,3 +167,58 @@ pub fn constants(i: &Inputs, p: &Prediction) -> String {
     );
     s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::{load, Source};
+
+    fn built(name: &str) -> crate::build::Built {
+        let src = Source::built_in(name).unwrap();
+        crate::build::build(&load(&src, &[]).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn the_reference_says_its_period_and_the_switch_its_delay() {
+        let b = built("oscillator");
+        assert_eq!(
+            headline(&b.inputs, &b.prediction),
+            "predicted period 4.240 s at 0.600 A (leftover model, forced-air); oscillates above 0.5389 A"
+        );
+        let s = built("switch");
+        assert_eq!(
+            headline(&s.inputs, &s.prediction),
+            "predicted delay 2.127 s at 0.600 A (leftover model, forced-air); opens above 0.5389 A"
+        );
+    }
+
+    #[test]
+    fn the_constants_table_gives_the_reference_numbers_once_per_switch() {
+        let b = built("oscillator");
+        let t = constants(&b.inputs, &b.prediction);
+        for line in [
+            "  half-periods: 2.120 s + 2.120 s",
+            "  Eq. 2 (pulls from ambient): 4.255 s; leftover heat (steady state): 4.240 s",
+            "  T_cool (to the reset force, 2.8 % of N): 1.546 s",
+            "  power, actuator 2: 1.368 W at ambient, 1.368 W at the threshold (R = 3.800 Ω)",
+            "  beam: span 40.000 mm [folded sheet], flat length 40.280 mm, precompression 0.2800 mm, rise 2.1305 mm",
+        ] {
+            assert!(t.lines().any(|l| l == line), "{line:?} not in\n{t}");
+        }
+        assert!(t.contains("reset margin: 0.0156 N") && t.contains("stalls above 0.6427 A"));
+        assert!(
+            t.contains("  actuator 2: L = 69.000 mm")
+                && t.contains("  half 2: w_rise = -2.1200 mm")
+        );
+        // One switch: one actuator and one half, no half-periods.
+        let s = built("switch");
+        let t = constants(&s.inputs, &s.prediction);
+        assert!(
+            t.contains("  actuator 1: L = ") && !t.contains("  actuator 2:"),
+            "{t}"
+        );
+        assert!(t.contains("  half 1: ") && !t.contains("  half 2:"), "{t}");
+        assert!(!t.contains("half-periods"), "{t}");
+        assert!(t.contains("Eq. 2 (pulls from ambient): none; leftover heat (steady state): none"));
+    }
+}
