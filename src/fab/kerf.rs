@@ -301,4 +301,21 @@ mod tests {
         let grow = o.area_mm2() - c.area_mm2();
         assert!((grow - c.perimeter_mm() * 0.1).abs() < 0.05, "{grow}");
     }
+
+    #[test]
+    fn a_rounded_slot_cut_as_a_hole_keeps_its_arcs() {
+        // A hole runs clockwise (material on its left is outside it), so
+        // its end arcs turn clockwise; each meets a straight side smoothly,
+        // and the exact offset keeps both half circles, shrinking the slot
+        // by the kerf all round.
+        let c = Contour::slot(Point::new(0.0, 0.0), Point::new(10.0, 0.0), 4.0).reversed();
+        assert!(!c.is_ccw());
+        let o = offset_right(&c, 0.1).unwrap();
+        assert_eq!(o.vertices.len(), c.vertices.len());
+        assert_eq!(o.vertices.iter().filter(|v| v.bulge < 0.0).count(), 2);
+        // 10 × 3.8 mm between the arcs and a 1.9 mm radius at each end.
+        let want = 10.0 * 3.8 + std::f64::consts::PI * 1.9 * 1.9;
+        assert!((o.area_mm2().abs() - want).abs() < 1e-9, "{}", o.area_mm2());
+    }
 }
+
