@@ -318,4 +318,3 @@ mod tests {
         assert!((o.area_mm2().abs() - want).abs() < 1e-9, "{}", o.area_mm2());
     }
 }
-

@@ -123,13 +123,37 @@ pub fn read_csv(name: &str, text: &str) -> Result<Vec<Point>, InputError> {
             })
         }
     };
+    // The line a record is on: the reader counts neither the comment
+    // lines before it nor, in its position, skips them, so step from
+    // where it started reading past any comment or blank line.
+    let lines: Vec<(usize, &str)> = {
+        let mut at = 0;
+        text.split_inclusive('\n')
+            .map(|l| {
+                let here = at;
+                at += l.len();
+                (here, l)
+            })
+            .collect()
+    };
+    let line_of = |p: &csv::Position| {
+        // 1-based: the line holding the byte, then past comments and blanks.
+        let mut k = lines.partition_point(|&(s, _)| s <= p.byte() as usize);
+        while k < lines.len() && {
+            let t = lines[k - 1].1.trim();
+            t.is_empty() || t.starts_with('#')
+        } {
+            k += 1;
+        }
+        k
+    };
     let mut points = Vec::new();
     for rec in rdr.records() {
         let rec = rec.map_err(|e| InputError::Data {
-            at: at(e.position().map(|p| p.line() as usize)),
+            at: at(e.position().map(line_of)),
             message: e.to_string(),
         })?;
-        let line = rec.position().map_or(0, |p| p.line() as usize);
+        let line = rec.position().map_or(0, line_of);
         if points.len() == MAX_POINTS {
             return Err(InputError::Data {
                 at: at(Some(line)),
@@ -478,8 +502,10 @@ fn uncertainties(
     (ok(var_c), ok(var_l))
 }
 
-/// The model inputs with the fitted C_th, λ and cooling constant in place
-/// of the design's (scaled to each actuator's length).
+/// The model inputs with the fitted C_th, λ and cooling time constant
+/// τ_c = τ / r in place of the design's (scaled to each actuator's
+/// length), so that they predict the fitted curve. An Eq. 2 fit (no
+/// cooling ratio) keeps the design's τ_c.
 #[must_use]
 pub fn apply(inp: &Inputs, f: &Fit) -> Inputs {
     let mut fitted = inp.clone();
@@ -487,7 +513,9 @@ pub fn apply(inp: &Inputs, f: &Fit) -> Inputs {
     for a in &mut fitted.actuators {
         a.c_th_ws_per_c = f.c_th * scale;
         a.lambda_w_per_c = f.lambda * scale;
-        a.tau_cool_s = f.tau_s;
+        if let Some(r) = f.cooling_ratio {
+            a.tau_cool_s = f.tau_s / r;
+        }
     }
     fitted
 }

@@ -126,3 +126,186 @@ fn csv_errors_name_the_row() {
     assert_eq!(ok.len(), 2);
     assert_eq!(ok[1].current_a, 0.63);
 }
+
+/// Six points from the reference model at 0.55–0.70 A with ±1 % noise.
+fn noisy() -> Vec<Point> {
+    let inp = inputs();
+    let noise = [0.01, -0.012, 0.008, -0.005, 0.011, -0.009];
+    let data: Vec<(f64, f64)> = [0.55, 0.57, 0.6, 0.62, 0.65, 0.7]
+        .iter()
+        .zip(noise)
+        .map(|(&i, e)| {
+            let mut x = inp.clone();
+            x.current_a = i;
+            (
+                i,
+                crate::model::predict(&x).t_osc_leftover_s.unwrap() * (1.0 + e),
+            )
+        })
+        .collect();
+    pts(&data)
+}
+
+/// Residual sum of squares of the curve with `f`'s constants, s².
+fn rss_of(inp: &Inputs, f: &Fit, points: &[Point]) -> f64 {
+    points
+        .iter()
+        .map(|p| (curve(inp, f, p.current_a).unwrap() - p.period_s).powi(2))
+        .sum()
+}
+
+#[test]
+fn a_noisy_fit_reports_the_quality_of_its_own_curve() {
+    let inp = inputs();
+    let data = noisy();
+    let f = fit(&inp, &data).unwrap();
+    let n = data.len() as f64;
+    let rss = rss_of(&inp, &f, &data);
+    let mean = data.iter().map(|p| p.period_s).sum::<f64>() / n;
+    let tss: f64 = data.iter().map(|p| (p.period_s - mean).powi(2)).sum();
+    assert!((f.rms_residual_s - (rss / n).sqrt()).abs() < 1e-12);
+    assert!((f.r2.unwrap() - (1.0 - rss / tss)).abs() < 1e-12);
+    assert!((f.tau_s - f.c_th / f.lambda).abs() < 1e-12);
+    assert_eq!(
+        (f.points, f.model.as_str(), f.cooling_ratio),
+        (6, "leftover", Some(3.0))
+    );
+    // It is the least-squares fit: a 0.1 % change of either constant
+    // (with τ following) fits worse.
+    for (dc, dl) in [(1.001, 1.0), (0.999, 1.0), (1.0, 1.001), (1.0, 0.999)] {
+        let mut g = f.clone();
+        g.c_th *= dc;
+        g.lambda *= dl;
+        g.tau_s = g.c_th / g.lambda;
+        assert!(rss_of(&inp, &g, &data) > rss, "{dc} {dl}");
+    }
+    // The fitted design predicts the fitted curve.
+    for i in [0.55, 0.6, 0.65] {
+        let mut x = apply(&inp, &f);
+        x.current_a = i;
+        let t = crate::model::predict(&x).t_osc_leftover_s.unwrap();
+        assert!((t - curve(&inp, &f, i).unwrap()).abs() < 1e-9, "{i} A");
+    }
+}
+
+#[test]
+fn the_comparison_scores_both_models_on_the_same_points() {
+    let inp = inputs();
+    let data = noisy();
+    let f = fit(&inp, &data).unwrap();
+    let c = f.comparison.clone().unwrap();
+    let n = 6.0;
+    // The fit with r has its own constants and a free r: it fits at least
+    // as well as r = 3, and its RSS is its curve's.
+    let mut g = f.clone();
+    g.c_th = c.c_th;
+    g.lambda = c.lambda;
+    g.tau_s = c.c_th / c.lambda;
+    g.cooling_ratio = Some(c.cooling_ratio);
+    let rss1 = rss_of(&inp, &g, &data);
+    assert!(
+        (rss1 - c.rss_leftover).abs() < 1e-12,
+        "{rss1} {}",
+        c.rss_leftover
+    );
+    assert!(c.rss_leftover < n * f.rms_residual_s.powi(2));
+    // A slightly different r fits worse.
+    for k in [1.02, 0.98] {
+        let mut h = g.clone();
+        h.cooling_ratio = Some(c.cooling_ratio * k);
+        assert!(rss_of(&inp, &h, &data) > rss1, "{k}");
+    }
+    // Eq. 2's RSS is that of its own best constants: below the curve's
+    // with the leftover fit's constants and no leftover heat.
+    let mut e = f.clone();
+    e.cooling_ratio = None;
+    assert!(c.rss_eq2 < rss_of(&inp, &e, &data));
+    assert!((c.aic_eq2 - (n * (c.rss_eq2 / n).ln() + 4.0)).abs() < 1e-9);
+    assert!((c.aic_leftover - (n * (c.rss_leftover / n).ln() + 6.0)).abs() < 1e-9);
+    let f_stat = (c.rss_eq2 - c.rss_leftover) / (c.rss_leftover / 3.0);
+    assert!((c.f_statistic.unwrap() - f_stat).abs() < 1e-9);
+    assert_eq!(c.preferred, "leftover");
+}
+
+#[test]
+fn the_summary_and_the_fragment_print_the_fit() {
+    // What `cutfold fit` prints and writes for the noisy points: every
+    // number to the digits shown, uncertainties and the F test included.
+    let f = fit(&inputs(), &noisy()).unwrap();
+    assert_eq!(
+        summary(&f),
+        "fit of 6 points (leftover model, cooling ratio 3.000, other constants from the template):
+  C_th   = 2.9701e-2 W·s/°C ± 2.321e-4
+  lambda = 2.3153e-2 W/°C ± 3.676e-5
+  tau    = 1.2828 s
+  R²     = 0.999642; RMS residual 0.0390 s
+  with the cooling ratio fitted too: r = 3.217 ± 6.095e-1, C_th = 2.9610e-2, lambda = 2.3164e-2
+  AIC: Eq. 2 -31.108, leftover heat with r -33.285; F = 3.018, p = 0.1807; the data prefer leftover"
+    );
+    assert_eq!(
+        fragment(&f),
+        "# Fitted by cutfold from 6 points (leftover model): R² = 0.999642, RMS residual 0.0390 s
+[environment]
+preset = \"custom\"
+c_th_ws_per_c = 2.970057e-2
+lambda_w_per_c = 2.315305e-2
+cooling_ratio = 3.000000
+
+[model]
+heat = \"leftover\"
+"
+    );
+}
+
+#[test]
+fn two_points_leave_no_degrees_of_freedom_and_eq2_no_cooling_ratio() {
+    let eq2 = build(&load(&Source::reference(), &["model.heat=eq2".into()]).unwrap())
+        .unwrap()
+        .inputs;
+    let f = fit(&eq2, &pts(&[(0.60, 3.93), (0.63, 3.15)])).unwrap();
+    let s = summary(&f);
+    assert!(
+        s.starts_with("fit of 2 points (eq2 model, other constants from the template):\n"),
+        "{s}"
+    );
+    assert!(s.contains("W·s/°C (no degrees of freedom)\n"), "{s}");
+    assert!(s.contains("W/°C (no degrees of freedom)\n"), "{s}");
+    assert!(!s.contains("with the cooling ratio"), "{s}");
+    let t = fragment(&f);
+    assert!(
+        !t.contains("cooling_ratio") && t.ends_with("[model]\nheat = \"eq2\"\n"),
+        "{t}"
+    );
+    // Eq. 2 keeps the design's cooling time constant.
+    let a = apply(&eq2, &f);
+    assert_eq!(a.actuators[0].tau_cool_s, eq2.actuators[0].tau_cool_s);
+    assert!((a.actuators[0].c_th_ws_per_c - f.c_th * 69.0 / eq2.reference_length_mm).abs() < 1e-15);
+}
+
+#[test]
+fn csv_comments_are_skipped_and_one_current_or_too_many_rows_refused() {
+    let ok = read_csv(
+        "d.csv",
+        "# bench log\ncurrent_a,period_s\n0.6,3.9\n# a retake\n0.63,3.1\n",
+    )
+    .unwrap();
+    assert_eq!(ok.len(), 2);
+    assert_eq!((ok[0].row, ok[1].row), (3, 5));
+    let e = read_csv("d.csv", "current_a,period_s\n0.6,3.9\n0.6,3.8\n").unwrap_err();
+    assert!(e.to_string().contains("same current"), "{e}");
+    let mut big = String::from("current_a,period_s\n");
+    for k in 0..=MAX_POINTS {
+        big.push_str(&format!("{},4\n", 0.5 + k as f64 * 1e-5));
+    }
+    let e = read_csv("d.csv", &big).unwrap_err();
+    assert!(
+        e.to_string().contains("more than 10000 measured points"),
+        "{e}"
+    );
+    assert!(
+        e.to_string().contains(&format!("d.csv:{}", MAX_POINTS + 2)),
+        "{e}"
+    );
+    big.truncate(big.trim_end().rfind('\n').unwrap() + 1);
+    assert_eq!(read_csv("d.csv", &big).unwrap().len(), MAX_POINTS);
+}
