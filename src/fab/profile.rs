@@ -131,15 +131,13 @@ impl Profile {
         Some(match name {
             "plain" => p,
             // CO2 or diode laser on 0.1-0.2 mm polyester film.
+            // The minimum feature, the perforation dashes and the cutting
+            // speed are plain's (0.3 mm, 2 mm cut by 1 mm gap, 20 mm/s).
             "laser" => Profile {
                 name: "laser".into(),
                 kerf_mm: 0.1,
-                min_feature_mm: 0.3,
                 mountain: FoldStyle::Perforate,
                 valley: FoldStyle::Perforate,
-                perforation_cut_mm: 2.0,
-                perforation_gap_mm: 1.0,
-                cut_mm_per_s: 20.0,
                 score_mm_per_s: 60.0,
                 engrave_mm_per_s: 100.0,
                 travel_mm_per_s: 300.0,
@@ -147,16 +145,15 @@ impl Profile {
                 conductor: ConductorMode::Engrave,
                 ..p
             },
-            // Drag-knife cutters (Silhouette, Cricut): no kerf, cannot
-            // raster, scores valleys and perforates mountains from above.
+            // Drag-knife cutters (Silhouette, Cricut): no kerf and 1 mm
+            // perforation gaps (plain's), cannot raster, scores valleys and
+            // perforates mountains from above.
             "blade" => Profile {
                 name: "blade".into(),
-                kerf_mm: 0.0,
                 min_feature_mm: 0.8,
                 mountain: FoldStyle::Perforate,
                 valley: FoldStyle::Score,
                 perforation_cut_mm: 1.5,
-                perforation_gap_mm: 1.0,
                 hatch_mm: 0.8,
                 cut_mm_per_s: 10.0,
                 score_mm_per_s: 10.0,

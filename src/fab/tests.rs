@@ -120,3 +120,32 @@ fn drawn_lines_follow_the_cuts_in_layer_order() {
     // More than one layer, so the grouping is seen.
     assert!(ranks.first() < ranks.last(), "{ranks:?}");
 }
+
+#[test]
+fn each_built_in_profile_plans_the_reference_job_it_describes() {
+    // Cut, score and engrave lengths (mm), the job time (s), pierces and
+    // closed contours of the reference under each built-in profile: the
+    // kerf, the fold styles and perforation dashes, the speeds and the
+    // pierce time of each show in these numbers.
+    for (name, mm_s, counts) in [
+        ("plain", [1057.655, 0.0, 104.0, 57.088], [10, 10]),
+        ("laser", [1244.475, 0.0, 356.103, 70.636], [128, 10]),
+        ("blade", [1165.655, 126.0, 333.518, 205.938], [118, 10]),
+        ("print", [1284.655, 0.0, 104.0, 74.437], [109, 10]),
+        ("origami-sim", [1057.655, 0.0, 104.0, 57.088], [10, 10]),
+    ] {
+        let s = reference_plan(name).stats;
+        assert_eq!(s.profile, name);
+        let got = [
+            s.cut_length_mm,
+            s.score_length_mm,
+            s.engrave_length_mm,
+            s.job_time_s,
+        ];
+        for (g, w) in got.iter().zip(mm_s) {
+            assert!((g - w).abs() < 1e-3, "{name}: {got:?}");
+        }
+        assert_eq!([s.pierces, s.closed_contours], counts, "{name}");
+    }
+    assert_eq!(crate::fab::profile::BUILT_IN.len(), 5);
+}
