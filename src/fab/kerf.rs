@@ -317,4 +317,54 @@ mod tests {
         let want = 10.0 * 3.8 + std::f64::consts::PI * 1.9 * 1.9;
         assert!((o.area_mm2().abs() - want).abs() < 1e-9, "{}", o.area_mm2());
     }
+
+    #[test]
+    fn a_hole_offset_as_a_polygon_stays_a_hole() {
+        // The bulging square of the test above run clockwise, as a hole:
+        // it shrinks by the kerf all round and still runs clockwise, so
+        // the cut keeps its material on the same side.
+        let v = |x, y, b| Vertex {
+            p: Point::new(x, y),
+            bulge: b,
+        };
+        let c = Contour {
+            vertices: vec![
+                v(0.0, 0.0, 0.0),
+                v(10.0, 0.0, 0.0),
+                v(10.0, 10.0, 0.3),
+                v(0.0, 10.0, 0.0),
+            ],
+        }
+        .reversed();
+        assert!(!c.is_ccw());
+        let o = offset_right(&c, 0.1).unwrap();
+        assert!(!o.is_ccw());
+        assert!(o.vertices.iter().all(|v| v.bulge == 0.0));
+        let shrink = c.area_mm2().abs() - o.area_mm2().abs();
+        assert!((shrink - c.perimeter_mm() * 0.1).abs() < 0.05, "{shrink}");
+    }
+
+    #[test]
+    fn a_spike_that_turns_back_is_offset_without_a_lost_vertex() {
+        // A square with a zero-width spike up from its top edge: the spike's
+        // two sides are parallel, so no mitre meets them; the polygon
+        // offset takes the whole outline and every vertex is a number.
+        let c = Contour::polygon(&[
+            Point::new(0.0, 0.0),
+            Point::new(10.0, 0.0),
+            Point::new(10.0, 10.0),
+            Point::new(5.0, 10.0),
+            Point::new(5.0, 14.0),
+            Point::new(5.0, 10.0),
+            Point::new(0.0, 10.0),
+        ]);
+        let o = offset_right(&c, 0.1).unwrap();
+        assert!(
+            o.vertices
+                .iter()
+                .all(|v| v.p.x.is_finite() && v.p.y.is_finite()),
+            "{o:?}"
+        );
+        assert!(o.area_mm2() > c.area_mm2());
+    }
 }
