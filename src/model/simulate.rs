@@ -375,4 +375,132 @@ mod tests {
         let d = slow.steady_period_s.unwrap() - base.steady_period_s.unwrap();
         assert!((d - 0.2).abs() < 0.01, "{d}");
     }
+
+    #[test]
+    fn the_trace_is_sampled_on_time_and_starts_cold_with_switch_one_closed() {
+        let inp = inputs(&[]);
+        let sim = simulate(&inp, 10.0, 0.05);
+        // 200 steps per τ_c = 0.4315 s, finer than the 0.05 s samples.
+        let tau_c = inp.actuators[0].tau_cool_s;
+        assert!((sim.dt_s - tau_c / 200.0).abs() < 1e-15, "{}", sim.dt_s);
+        assert_eq!(time_step_s(&inp, 0.001), 0.001);
+        assert_eq!(step_count(&inp, 10.0, 0.05), (10.0 / sim.dt_s).ceil());
+        assert_eq!(sim.trace.len(), 201);
+        for (k, s) in sim.trace.iter().enumerate() {
+            assert!((s.t_s - 0.05 * k as f64).abs() < sim.dt_s, "{k}: {}", s.t_s);
+        }
+        let s0 = sim.trace[0];
+        assert_eq!((s0.theta_c, s0.closed), ([0.0, 0.0], [true, false]));
+        assert!((s0.w_mm - inp.halves[0].w_rise_mm).abs() < 1e-12);
+        // After switch 1's first snap switch 2 pulls, from the far side.
+        let after = sim
+            .trace
+            .iter()
+            .find(|s| s.t_s > sim.snaps[0].0 + 0.01)
+            .unwrap();
+        assert_eq!(after.closed, [false, true]);
+        assert!(after.w_mm > 0.0, "{}", after.w_mm);
+        assert!(after.theta_c[0] > after.theta_c[1]);
+        assert_eq!(sim.snaps[0].1, 1);
+        assert_eq!(sim.snaps[1].1, 2);
+        assert!(sim.reason.is_none() && sim.stalled_at_s.is_none());
+    }
+
+    #[test]
+    fn a_snap_opens_both_contacts_while_the_beam_crosses() {
+        let inp = inputs(&["model.snap_duration_s=0.1"]);
+        let sim = simulate(&inp, 6.0, 0.01);
+        let t0 = sim.snaps[0].0;
+        let during: Vec<&Sample> = sim
+            .trace
+            .iter()
+            .filter(|s| s.t_s > t0 + 0.005 && s.t_s < t0 + 0.095)
+            .collect();
+        assert!(during.len() >= 8);
+        let (from, to) = (inp.halves[0].w_snap_mm, -inp.halves[1].w_rise_mm);
+        let mut last = from - 1e-9;
+        for s in during {
+            assert_eq!(s.closed, [false, false]);
+            // From switch 1's snap point straight across to switch 2's rise.
+            assert!(s.w_mm > last && s.w_mm < to, "{} after {last}", s.w_mm);
+            last = s.w_mm;
+        }
+    }
+
+    #[test]
+    fn the_transient_ends_where_the_periods_settle() {
+        let sim = simulate(&inputs(&[]), 60.0, 0.05);
+        let steady = sim.steady_period_s.unwrap();
+        let tail = &sim.periods_s[sim.periods_s.len() - 3..];
+        assert!((steady - tail.iter().sum::<f64>() / 3.0).abs() < 1e-12);
+        let ones: Vec<f64> = sim.snaps.iter().filter(|s| s.1 == 1).map(|s| s.0).collect();
+        let from = ones
+            .iter()
+            .position(|&t| Some(t) == sim.transient_s)
+            .unwrap();
+        assert!(sim.periods_s[from..]
+            .iter()
+            .all(|p| (p - steady).abs() <= 0.01 * steady));
+        assert_eq!(sim.first_period_s, Some(ones[1] - ones[0]));
+        assert_eq!(sim.first_snap_s, Some(sim.snaps[0].0));
+    }
+
+    #[test]
+    fn above_the_stall_current_both_contacts_close_and_stay() {
+        // The reference stalls above 0.6427 A.
+        let sim = simulate(&inputs(&["supply.current_a=0.7"]), 30.0, 0.05);
+        assert_eq!(sim.reason, Some(Reason::Stall));
+        assert!(!sim.oscillates && sim.steady_period_s.is_none());
+        let at = sim.stalled_at_s.unwrap();
+        assert!(sim
+            .trace
+            .iter()
+            .filter(|s| s.t_s > at + 0.05)
+            .all(|s| s.closed == [true, true]));
+        // Switch 1 pulled first, from ambient, and the beam snapped once.
+        assert_eq!(sim.snaps.len(), 1);
+        assert!(at > sim.snaps[0].0);
+        let below = simulate(&inputs(&["supply.current_a=0.5"]), 30.0, 0.1);
+        assert_eq!(below.reason, Some(Reason::BelowThreshold));
+    }
+
+    #[test]
+    fn one_switch_opens_once_after_its_delay() {
+        let src = crate::input::Source::built_in("switch").unwrap();
+        let inp = build(&load(&src, &[]).unwrap()).unwrap().inputs;
+        let sim = simulate(&inp, 20.0, 0.05);
+        let delay = crate::model::predict(&inp).delay_s.unwrap();
+        assert_eq!(sim.snaps.len(), 1);
+        assert!(
+            (sim.snaps[0].0 - delay).abs() < 1e-3,
+            "{:?} vs {delay}",
+            sim.snaps
+        );
+        assert!(!sim.oscillates && sim.reason.is_none());
+        // The trace stops there: its last sample is the one before.
+        let last = sim.trace.last().unwrap().t_s;
+        assert!(
+            last <= sim.snaps[0].0 && last > sim.snaps[0].0 - 0.05 - sim.dt_s,
+            "{last}"
+        );
+    }
+
+    #[test]
+    fn the_steady_period_is_the_last_three_and_the_transient_the_last_outlier() {
+        // Snaps of switch 1 at these times: periods 5, 4.5, 4.3, 4.2, 4.21
+        // and 4.2 s. Steady is the mean of the last three; 4.3 s is 2.3 %
+        // off it, so the transient ends at the snap that starts the first
+        // 4.2 s period.
+        let ones = [0.0, 5.0, 9.5, 13.8, 18.0, 22.21, 26.41];
+        let periods: Vec<f64> = ones.windows(2).map(|w| w[1] - w[0]).collect();
+        let (steady, transient) = settle(&periods, &ones);
+        let want = (4.2 + 4.21 + 4.2) / 3.0;
+        assert!((steady.unwrap() - want).abs() < 1e-9);
+        assert_eq!(transient, Some(13.8));
+        // Three periods are too few to call it steady.
+        assert_eq!(settle(&periods[..3], &ones[..4]), (None, None));
+        // Four periods: steady is 4.33 s and the last (4.2 s) is 3 % off,
+        // so nothing has settled before the last snap.
+        assert_eq!(settle(&periods[..4], &ones[..5]).1, Some(18.0));
+    }
 }
