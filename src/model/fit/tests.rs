@@ -127,6 +127,13 @@ fn csv_errors_name_the_row() {
     assert_eq!(ok[1].current_a, 0.63);
 }
 
+/// The fit of [`noisy`] with the reference, made once for the tests that
+/// read it (a fit with the comparison takes about a second unoptimised).
+fn noisy_fit() -> &'static Fit {
+    static FIT: std::sync::OnceLock<Fit> = std::sync::OnceLock::new();
+    FIT.get_or_init(|| fit(&inputs(), &noisy()).unwrap())
+}
+
 /// Six points from the reference model at 0.55–0.70 A with ±1 % noise.
 fn noisy() -> Vec<Point> {
     let inp = inputs();
@@ -158,7 +165,7 @@ fn rss_of(inp: &Inputs, f: &Fit, points: &[Point]) -> f64 {
 fn a_noisy_fit_reports_the_quality_of_its_own_curve() {
     let inp = inputs();
     let data = noisy();
-    let f = fit(&inp, &data).unwrap();
+    let f = noisy_fit();
     let n = data.len() as f64;
     let rss = rss_of(&inp, &f, &data);
     let mean = data.iter().map(|p| p.period_s).sum::<f64>() / n;
@@ -192,7 +199,7 @@ fn a_noisy_fit_reports_the_quality_of_its_own_curve() {
 fn the_comparison_scores_both_models_on_the_same_points() {
     let inp = inputs();
     let data = noisy();
-    let f = fit(&inp, &data).unwrap();
+    let f = noisy_fit();
     let c = f.comparison.clone().unwrap();
     let n = 6.0;
     // The fit with r has its own constants and a free r: it fits at least
@@ -231,7 +238,7 @@ fn the_comparison_scores_both_models_on_the_same_points() {
 fn the_summary_and_the_fragment_print_the_fit() {
     // What `cutfold fit` prints and writes for the noisy points: every
     // number to the digits shown, uncertainties and the F test included.
-    let f = fit(&inputs(), &noisy()).unwrap();
+    let f = noisy_fit();
     assert_eq!(
         summary(&f),
         "fit of 6 points (leftover model, cooling ratio 3.000, other constants from the template):
