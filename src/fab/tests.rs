@@ -149,3 +149,146 @@ fn each_built_in_profile_plans_the_reference_job_it_describes() {
     }
     assert_eq!(crate::fab::profile::BUILT_IN.len(), 5);
 }
+
+#[test]
+fn valley_dashes_are_even_and_centred_between_the_margins() {
+    // 20 mm fold, 1 mm uncut at each end: six 2 mm dashes with 1 mm gaps
+    // take 17 of the 18 mm, centred.
+    let p = Profile::default();
+    let d = perforation(Point::ZERO, Point::new(20.0, 0.0), &p, false);
+    let want: Vec<(Point, Point)> = (0..6)
+        .map(|k| {
+            let s = 1.5 + 3.0 * k as f64;
+            (Point::new(s, 0.0), Point::new(s + 2.0, 0.0))
+        })
+        .collect();
+    assert_eq!(d, want);
+}
+
+#[test]
+fn mountain_dashes_alternate_long_and_short() {
+    // Long 2 mm and short 2/3 mm dashes, 1 mm apart, on a vertical 12 mm
+    // fold: 2 + 1.67 + 3 + 1.67 = 8.33 mm of the 10 fit, centred.
+    let p = Profile::default();
+    let d = perforation(Point::ZERO, Point::new(0.0, 12.0), &p, true);
+    let lens: Vec<f64> = d.iter().map(|(a, b)| a.distance(*b)).collect();
+    let want = [2.0, 2.0 / 3.0, 2.0, 2.0 / 3.0];
+    assert_eq!(lens.len(), 4, "{d:?}");
+    for (l, w) in lens.iter().zip(want) {
+        assert!((l - w).abs() < 2e-6, "{lens:?}");
+    }
+    let first = (10.0 - (2.0 * 2.0 + 2.0 * 2.0 / 3.0 + 3.0)) / 2.0 + 1.0;
+    assert!((d[0].0.y - first).abs() < 2e-6 && d[0].0.x == 0.0, "{d:?}");
+    assert!((d[1].0.y - d[0].1.y - 1.0).abs() < 2e-6);
+}
+
+#[test]
+fn a_fold_shorter_than_a_dash_is_one_cut_and_one_inside_its_margins_none() {
+    let p = Profile::default();
+    // 3 mm: 1 mm available, shorter than a 2 mm dash.
+    let d = perforation(Point::ZERO, Point::new(3.0, 0.0), &p, false);
+    assert_eq!(d, vec![(Point::new(1.0, 0.0), Point::new(2.0, 0.0))]);
+    // 2 mm: nothing left between the margins.
+    assert!(perforation(Point::ZERO, Point::new(2.0, 0.0), &p, false).is_empty());
+    // Exactly one dash fits 4 mm.
+    let d = perforation(Point::ZERO, Point::new(4.0, 0.0), &p, false);
+    assert_eq!(d, vec![(Point::new(1.0, 0.0), Point::new(3.0, 0.0))]);
+}
+
+#[test]
+fn holding_tabs_leave_gaps_in_the_middle_of_the_longest_sides() {
+    // A 20 × 10 mm rectangle with two 0.5 mm tabs: the gaps sit at the
+    // middles of the two 20 mm sides, and the two pieces between them
+    // keep the rest of the outline.
+    let c = Contour::rect(0.0, 0.0, 20.0, 10.0);
+    let pieces = with_tabs(&c, 2, 0.5);
+    assert_eq!(pieces.len(), 2);
+    assert!(pieces.iter().all(|p| !p.closed));
+    let total: f64 = pieces.iter().map(FabPath::length_mm).sum();
+    assert!((total - 59.0).abs() < 1e-9, "{total}");
+    let ends: Vec<(Point, Point)> = pieces.iter().map(|p| (p.start(), p.end())).collect();
+    assert_eq!(
+        ends,
+        vec![
+            (Point::new(10.25, 0.0), Point::new(10.25, 10.0)),
+            (Point::new(9.75, 10.0), Point::new(9.75, 0.0)),
+        ]
+    );
+    // One tab: the first of the two longest sides; none: the outline whole.
+    let one = with_tabs(&c, 1, 0.5);
+    assert_eq!(one.len(), 1);
+    assert_eq!(
+        (one[0].start(), one[0].end()),
+        (Point::new(10.25, 0.0), Point::new(9.75, 0.0))
+    );
+    assert_eq!(with_tabs(&c, 0, 0.5), vec![FabPath::closed(c.clone())]);
+    // Sides no longer than three tab widths get none.
+    let small = Contour::rect(0.0, 0.0, 1.5, 1.5);
+    assert_eq!(
+        with_tabs(&small, 2, 0.5),
+        vec![FabPath::closed(small.clone())]
+    );
+}
+
+#[test]
+fn hatching_fills_a_zone_at_45_degrees() {
+    // A 10 × 10 mm square hatched 1 mm apart: lines at 45° whose lengths
+    // add up to the area over the spacing.
+    let lines = hatch(&Contour::rect(0.0, 0.0, 10.0, 10.0), 1.0);
+    let total: f64 = lines.iter().map(|(a, b)| a.distance(*b)).sum();
+    assert!((total - 100.0).abs() < 2.0, "{total}");
+    assert!(lines.len() >= 13 && lines.len() <= 15, "{}", lines.len());
+    for (a, b) in &lines {
+        let d = *b - *a;
+        assert!((d.x.abs() - d.y.abs()).abs() < 2e-3, "{a:?} {b:?}");
+    }
+}
+
+#[test]
+fn job_figures_add_up_over_a_panel() {
+    let mut a = reference_plan("laser").stats;
+    // Not a plan's (always 0): to see the count add.
+    a.precedence_violations = 3;
+    let mut sum = JobStats::default();
+    sum.add(&a);
+    sum.add(&a);
+    assert_eq!(sum.profile, "laser");
+    let two = |x: f64| 2.0 * x;
+    assert_eq!(
+        [
+            sum.cut_length_mm,
+            sum.score_length_mm,
+            sum.engrave_length_mm,
+            sum.travel_length_mm
+        ],
+        [
+            two(a.cut_length_mm),
+            two(a.score_length_mm),
+            two(a.engrave_length_mm),
+            two(a.travel_length_mm)
+        ]
+    );
+    assert_eq!(
+        [
+            sum.travel_greedy_mm,
+            sum.travel_lower_bound_mm,
+            sum.job_time_s
+        ],
+        [
+            two(a.travel_greedy_mm),
+            two(a.travel_lower_bound_mm),
+            two(a.job_time_s)
+        ]
+    );
+    assert_eq!(
+        [sum.pierces, sum.closed_contours, sum.precedence_violations],
+        [2 * a.pierces, 2 * a.closed_contours, 6]
+    );
+    // A named total keeps its name.
+    let mut named = JobStats {
+        profile: "blade".into(),
+        ..JobStats::default()
+    };
+    named.add(&a);
+    assert_eq!(named.profile, "blade");
+}
