@@ -146,6 +146,20 @@ fn each_built_in_profile_plans_the_reference_job_it_describes() {
             assert!((g - w).abs() < 1e-3, "{name}: {got:?}");
         }
         assert_eq!([s.pierces, s.closed_contours], counts, "{name}");
+        // Copper pads and routes: engraved by the laser, drawn for the
+        // others, left out for Origami Simulator.
+        let plan = reference_plan(name);
+        let ops: Vec<Op> = plan
+            .items
+            .iter()
+            .filter(|i| i.layer == crate::sheet::Layer::Conductor)
+            .map(|i| i.op)
+            .collect();
+        match name {
+            "origami-sim" => assert!(ops.is_empty()),
+            "laser" => assert!(!ops.is_empty() && ops.iter().all(|&o| o == Op::Engrave)),
+            _ => assert!(!ops.is_empty() && ops.iter().all(|&o| o == Op::Info), "{name}"),
+        }
     }
     assert_eq!(crate::fab::profile::BUILT_IN.len(), 5);
 }
