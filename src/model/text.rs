@@ -202,6 +202,7 @@ mod tests {
             "  T_cool (to the reset force, 2.8 % of N): 1.546 s",
             "  power, actuator 2: 1.368 W at ambient, 1.368 W at the threshold (R = 3.800 Ω)",
             "  beam: span 40.000 mm [folded sheet], flat length 40.280 mm, precompression 0.2800 mm, rise 2.1305 mm",
+            "  snap from geometry (ideal beam theory): F_snap 0.046 N (inextensible) to 0.168 N (mode 2 held) vs calibrated 0.420 N, ratio 0.11 to 0.40; w_rise -2.131 mm vs -2.120 mm, ratio 1.005",
         ] {
             assert!(t.lines().any(|l| l == line), "{line:?} not in\n{t}");
         }
