@@ -158,7 +158,10 @@ fn each_built_in_profile_plans_the_reference_job_it_describes() {
         match name {
             "origami-sim" => assert!(ops.is_empty()),
             "laser" => assert!(!ops.is_empty() && ops.iter().all(|&o| o == Op::Engrave)),
-            _ => assert!(!ops.is_empty() && ops.iter().all(|&o| o == Op::Info), "{name}"),
+            _ => assert!(
+                !ops.is_empty() && ops.iter().all(|&o| o == Op::Info),
+                "{name}"
+            ),
         }
     }
     assert_eq!(crate::fab::profile::BUILT_IN.len(), 5);

@@ -279,38 +279,59 @@ fn fit_fixed(inp: &Inputs, points: &[Point], r: Option<f64>) -> (f64, f64, f64) 
         }
     };
     // Golden-section search on a in (0, a_hi); the RSS is smooth there.
-    let (mut lo, mut hi) = (a_hi * 1e-6, a_hi * (1.0 - 1e-12));
+    let (lo, hi) = (a_hi * 1e-6, a_hi * (1.0 - 1e-12));
     // Coarse scan first so the golden section starts near the minimum.
     let mut best = (f64::INFINITY, lo);
-    for k in 1..400 {
-        let a = lo + (hi - lo) * k as f64 / 400.0;
+    for k in 1..COARSE_A {
+        let a = lo + (hi - lo) * k as f64 / COARSE_A as f64;
         let r = rss(a);
         if r < best.0 {
             best = (r, a);
         }
     }
-    let step = (hi - lo) / 400.0;
-    lo = (best.1 - step).max(lo);
-    hi = (best.1 + step).min(hi);
+    let step = (hi - lo) / COARSE_A as f64;
+    let a = golden_min(
+        &rss,
+        (best.1 - step).max(lo),
+        (best.1 + step).min(hi),
+        GOLDEN_A,
+    );
+    (tau_of(a), a, rss(a))
+}
+
+/// Points of the coarse scan in `a` before the golden section.
+const COARSE_A: usize = 200;
+/// Golden-section steps in `a`: each keeps 0.618 of the bracket, so 60
+/// take two coarse steps (1 % of the range) below 1e-14 of it.
+const GOLDEN_A: usize = 60;
+
+/// The minimum of `f` on [lo, hi] by golden-section search in `steps`
+/// steps, one evaluation each (the other inner point is kept); the middle
+/// of the last bracket.
+fn golden_min(f: &dyn Fn(f64) -> f64, mut lo: f64, mut hi: f64, steps: usize) -> f64 {
     let g = (5f64.sqrt() - 1.0) / 2.0;
     let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
-    for _ in 0..200 {
-        if rss(c) < rss(d) {
+    let (mut fc, mut fd) = (f(c), f(d));
+    for _ in 0..steps {
+        if fc < fd {
             hi = d;
+            (d, fd) = (c, fc);
+            c = hi - g * (hi - lo);
+            fc = f(c);
         } else {
             lo = c;
+            (c, fc) = (d, fd);
+            d = lo + g * (hi - lo);
+            fd = f(d);
         }
-        c = hi - g * (hi - lo);
-        d = lo + g * (hi - lo);
     }
-    let a = 0.5 * (lo + hi);
-    (tau_of(a), a, rss(a))
+    0.5 * (lo + hi)
 }
 
 /// Fits r as well (golden section on ln r over [0.2, 1000]), s.
 fn fit_ratio(inp: &Inputs, points: &[Point]) -> (f64, f64, f64, f64) {
     let f = |lr: f64| fit_fixed(inp, points, Some(lr.exp())).2;
-    let (mut lo, mut hi) = (0.2f64.ln(), 1000f64.ln());
+    let (lo, hi) = (0.2f64.ln(), 1000f64.ln());
     let mut best = (f64::INFINITY, lo);
     for k in 0..=24 {
         let l = lo + (hi - lo) * k as f64 / 24.0;
@@ -320,20 +341,8 @@ fn fit_ratio(inp: &Inputs, points: &[Point]) -> (f64, f64, f64, f64) {
         }
     }
     let step = (hi - lo) / 24.0;
-    lo = (best.1 - step).max(lo);
-    hi = (best.1 + step).min(hi);
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut c, mut d) = (hi - g * (hi - lo), lo + g * (hi - lo));
-    for _ in 0..40 {
-        if f(c) < f(d) {
-            hi = d;
-        } else {
-            lo = c;
-        }
-        c = hi - g * (hi - lo);
-        d = lo + g * (hi - lo);
-    }
-    let r = (0.5 * (lo + hi)).exp();
+    // 40 steps take the bracket (0.55 in ln r) to 2e-9.
+    let r = golden_min(&f, (best.1 - step).max(lo), (best.1 + step).min(hi), 40).exp();
     let (tau, a, rss) = fit_fixed(inp, points, Some(r));
     (tau, a, r, rss)
 }

@@ -167,7 +167,7 @@ fn a_noisy_fit_reports_the_quality_of_its_own_curve() {
     let data = noisy();
     let f = noisy_fit();
     let n = data.len() as f64;
-    let rss = rss_of(&inp, &f, &data);
+    let rss = rss_of(&inp, f, &data);
     let mean = data.iter().map(|p| p.period_s).sum::<f64>() / n;
     let tss: f64 = data.iter().map(|p| (p.period_s - mean).powi(2)).sum();
     assert!((f.rms_residual_s - (rss / n).sqrt()).abs() < 1e-12);
@@ -188,10 +188,10 @@ fn a_noisy_fit_reports_the_quality_of_its_own_curve() {
     }
     // The fitted design predicts the fitted curve.
     for i in [0.55, 0.6, 0.65] {
-        let mut x = apply(&inp, &f);
+        let mut x = apply(&inp, f);
         x.current_a = i;
         let t = crate::model::predict(&x).t_osc_leftover_s.unwrap();
-        assert!((t - curve(&inp, &f, i).unwrap()).abs() < 1e-9, "{i} A");
+        assert!((t - curve(&inp, f, i).unwrap()).abs() < 1e-9, "{i} A");
     }
 }
 
@@ -240,7 +240,7 @@ fn the_summary_and_the_fragment_print_the_fit() {
     // number to the digits shown, uncertainties and the F test included.
     let f = noisy_fit();
     assert_eq!(
-        summary(&f),
+        summary(f),
         "fit of 6 points (leftover model, cooling ratio 3.000, other constants from the template):
   C_th   = 2.9701e-2 W·s/°C ± 2.321e-4
   lambda = 2.3153e-2 W/°C ± 3.676e-5
@@ -250,7 +250,7 @@ fn the_summary_and_the_fragment_print_the_fit() {
   AIC: Eq. 2 -31.108, leftover heat with r -33.285; F = 3.018, p = 0.1807; the data prefer leftover"
     );
     assert_eq!(
-        fragment(&f),
+        fragment(f),
         "# Fitted by cutfold from 6 points (leftover model): R² = 0.999642, RMS residual 0.0390 s
 [environment]
 preset = \"custom\"
