@@ -222,4 +222,23 @@ mod tests {
         assert!(!t.contains("half-periods"), "{t}");
         assert!(t.contains("Eq. 2 (pulls from ambient): none; leftover heat (steady state): none"));
     }
+
+    #[test]
+    fn the_verdict_lists_the_reasons_only_when_it_will_not_oscillate() {
+        let b = built("oscillator");
+        assert_eq!(
+            verdict(&b.inputs, &b.prediction, "  - "),
+            headline(&b.inputs, &b.prediction)
+        );
+        let src = Source::built_in("oscillator").unwrap();
+        let low =
+            crate::build::build(&load(&src, &["supply.current_a=0.5".into()]).unwrap()).unwrap();
+        let reason = "supply current 0.500 A is below the threshold I_min = 0.5389 A: the actuator's steady thermal force 0.658 N never reaches the N = 0.764 N the snap needs";
+        assert_eq!(
+            verdict(&low.inputs, &low.prediction, "  - "),
+            format!(
+                "WILL NOT OSCILLATE at 0.500 A (threshold 0.5389 A):\n  - switch 1: {reason}\n  - switch 2: {reason}"
+            )
+        );
+    }
 }
