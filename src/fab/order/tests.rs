@@ -486,31 +486,39 @@ fn the_reported_travel_is_the_travel_of_the_paths_as_ordered() {
     assert_eq!(o.precedence_violations, 0);
 }
 
-/// Three copies nested on one 300 × 300 sheet as `cutfold panel` places
-/// them (turned and interlocked): the tour across parts is the shorter
-/// there, and its figures are pinned.
+/// Copies nested on one sheet as `cutfold panel` places them (turned and
+/// interlocked): the tour across parts is the shorter there (1,808.17 mm
+/// against 1,943.74 mm per part for three), and its figures are pinned.
 #[test]
 fn a_nested_panel_takes_the_tour_across_parts() {
     use crate::build::build;
     use crate::fab::{plan_many, Profile};
     use crate::input::Design;
     let sheet = build(&Design::reference()).unwrap().sheet;
-    let panel =
-        crate::panel::place_shapes(std::slice::from_ref(&sheet), 3, (300.0, 300.0), 3.0).unwrap();
-    assert_eq!(panel.stocks.len(), 1);
-    let refs: Vec<&crate::sheet::Sheet> = panel.stocks[0].sheets.iter().collect();
-    let s = plan_many(&refs, &Profile::built_in("laser").unwrap())
-        .unwrap()
-        .stats;
-    let got = [
-        s.travel_length_mm,
-        s.travel_greedy_mm,
-        s.travel_lower_bound_mm,
-    ];
-    for (g, w) in got.iter().zip([1808.174, 2084.122, 748.973]) {
-        assert!((g - w).abs() < 1e-3, "{got:?}");
+    // Three copies on 300 × 300 mm, and eight on 600 × 400 mm: 1,184
+    // paths, so the joined tour's moves reach past its 500th path (the
+    // reversal cap limits a reversal's length, not where it starts).
+    for (n, stock, want) in [
+        (3, (300.0, 300.0), [1808.174, 2084.122, 748.973]),
+        (8, (600.0, 400.0), [5163.808, 5902.752, 1984.111]),
+    ] {
+        let panel =
+            crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
+        assert_eq!(panel.stocks.len(), 1);
+        let refs: Vec<&crate::sheet::Sheet> = panel.stocks[0].sheets.iter().collect();
+        let s = plan_many(&refs, &Profile::built_in("laser").unwrap())
+            .unwrap()
+            .stats;
+        let got = [
+            s.travel_length_mm,
+            s.travel_greedy_mm,
+            s.travel_lower_bound_mm,
+        ];
+        for (g, w) in got.iter().zip(want) {
+            assert!((g - w).abs() < 1e-3, "{n} copies: {got:?}");
+        }
+        assert_eq!(s.precedence_violations, 0);
     }
-    assert_eq!(s.precedence_violations, 0);
 }
 
 #[test]
