@@ -81,7 +81,9 @@ impl Planner<'_> {
                 let mut moved = false;
                 let ei = self.entry(&seq[i]);
                 for &j in &cands {
-                    if j < i || j >= n || (j == i && !self.can_flip(&seq[i])) {
+                    // Every candidate is a position (a neighbour's, one before
+                    // it, or i itself), so j < n.
+                    if j < i || (j == i && !self.can_flip(&seq[i])) {
                         continue;
                     }
                     let xj = self.exit(&seq[j]);
