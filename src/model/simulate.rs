@@ -319,8 +319,9 @@ mod tests {
             let p = crate::model::predict(&inp);
             let closed = p.t_osc_leftover_s.unwrap();
             let steady = sim.steady_period_s.unwrap();
+            // RK4 at 200 steps per time constant: within 0.2 ppm here.
             assert!(
-                (steady - closed).abs() < 0.01 * closed,
+                (steady - closed).abs() < 1e-5 * closed,
                 "{i} A: {steady} vs {closed}"
             );
         }
@@ -462,6 +463,33 @@ mod tests {
         assert!(at > sim.snaps[0].0);
         let below = simulate(&inputs(&["supply.current_a=0.5"]), 30.0, 0.1);
         assert_eq!(below.reason, Some(Reason::BelowThreshold));
+    }
+
+    #[test]
+    fn a_stalled_beam_sits_where_the_net_pull_puts_it_as_both_heat() {
+        // After the stall both actuators share the supply: each heats until
+        // its share of the power balances its loss, and the beam sits at
+        // the net pull of switch 2 (pulling when it stalled) against 1.
+        let inp = inputs(&["supply.current_a=0.7"]);
+        let sim = simulate(&inp, 40.0, 0.05);
+        let at = sim.stalled_at_s.unwrap();
+        let a = &inp.actuators;
+        let end = sim.trace.last().unwrap();
+        let p = crate::model::limits::powers_both_w(&inp, end.theta_c);
+        for k in 0..2 {
+            let loss = a[k].lambda_w_per_c * end.theta_c[k];
+            assert!(
+                (p[k] - loss).abs() < 1e-6 * loss,
+                "{k}: {} W vs {loss} W",
+                p[k]
+            );
+        }
+        let h = &inp.halves[1];
+        for s in sim.trace.iter().filter(|s| s.t_s > at + 0.05) {
+            let net = (a[1].c_t_n_per_c * s.theta_c[1] - a[0].c_t_n_per_c * s.theta_c[0]) / h.n_n;
+            let w = -(h.w_rise_mm + (h.w_snap_mm - h.w_rise_mm) * net.clamp(0.0, 1.0));
+            assert!((s.w_mm - w).abs() < 1e-12, "{} s: {} vs {w}", s.t_s, s.w_mm);
+        }
     }
 
     #[test]
