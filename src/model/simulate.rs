@@ -418,13 +418,14 @@ mod tests {
             .filter(|s| s.t_s > t0 + 0.005 && s.t_s < t0 + 0.095)
             .collect();
         assert!(during.len() >= 8);
+        // From switch 1's snap point straight across to switch 2's rise,
+        // at a steady speed (to the integration step).
         let (from, to) = (inp.halves[0].w_snap_mm, -inp.halves[1].w_rise_mm);
-        let mut last = from - 1e-9;
         for s in during {
             assert_eq!(s.closed, [false, false]);
-            // From switch 1's snap point straight across to switch 2's rise.
-            assert!(s.w_mm > last && s.w_mm < to, "{} after {last}", s.w_mm);
-            last = s.w_mm;
+            let w = from + (to - from) * (s.t_s - t0) / 0.1;
+            let step = (to - from) * sim.dt_s / 0.1;
+            assert!((s.w_mm - w).abs() <= step, "{} s: {} vs {w}", s.t_s, s.w_mm);
         }
     }
 
