@@ -313,8 +313,12 @@ mod tests {
 
     #[test]
     fn steady_period_agrees_with_the_leftover_closed_form() {
-        for i in ["0.56", "0.60", "0.63"] {
-            let inp = inputs(&[&format!("supply.current_a={i}")]);
+        // The last with a snap that ends part-way through a step.
+        for (i, snap) in [("0.56", "0"), ("0.60", "0"), ("0.63", "0"), ("0.60", "0.1")] {
+            let inp = inputs(&[
+                &format!("supply.current_a={i}"),
+                &format!("model.snap_duration_s={snap}"),
+            ]);
             let sim = simulate(&inp, 80.0, 0.05);
             let p = crate::model::predict(&inp);
             let closed = p.t_osc_leftover_s.unwrap();
