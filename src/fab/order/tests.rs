@@ -594,3 +594,19 @@ fn a_sheet_with_nothing_to_mark_plans_the_same_with_marks_first() {
     let starts = |o: &Ordered| -> Vec<Point> { o.items.iter().map(|i| i.path.start()).collect() };
     assert_eq!(starts(&marks), starts(&plain));
 }
+
+#[test]
+fn of_two_equally_near_corners_the_first_is_entered() {
+    // The head straight below the middle of a square's bottom edge: its
+    // first two corners are equally near, and the plan enters at the
+    // first (ties keep the lower vertex, so the file does not depend on
+    // rounding).
+    let sq = item(
+        FabPath::closed(Contour::rect(0.0, 0.0, 10.0, 10.0)),
+        Layer::CutOuter,
+    );
+    let o = order(vec![sq], &[], Point::new(5.0, -10.0), false);
+    assert_eq!(o.items[0].path.start(), Point::ZERO);
+    let want = Point::new(5.0, -10.0).distance(Point::ZERO);
+    assert!((o.travel_mm - want).abs() < 1e-9, "{}", o.travel_mm);
+}
