@@ -266,7 +266,7 @@ pub fn simulate(inp: &Inputs, duration_s: f64, sample_dt_s: f64) -> Simulation {
     if phase == Phase::Stalled {
         out.reason = Some(Reason::Stall);
         out.steady_period_s = None;
-    } else if out.snaps.is_empty() || (!two && !done) {
+    } else if out.snaps.is_empty() {
         // No snap: below the threshold when the pulling actuator has
         // settled short of it (its heating rate has died away).
         let a = &acts[pulling];
@@ -448,6 +448,7 @@ mod tests {
             .iter()
             .all(|p| (p - steady).abs() <= 0.01 * steady));
         assert_eq!(sim.first_period_s, Some(ones[1] - ones[0]));
+        assert!(sim.oscillates && sim.reason.is_none());
         assert_eq!(sim.first_snap_s, Some(sim.snaps[0].0));
     }
 
@@ -466,8 +467,22 @@ mod tests {
         // Switch 1 pulled first, from ambient, and the beam snapped once.
         assert_eq!(sim.snaps.len(), 1);
         assert!(at > sim.snaps[0].0);
-        let below = simulate(&inputs(&["supply.current_a=0.5"]), 30.0, 0.1);
-        assert_eq!(below.reason, Some(Reason::BelowThreshold));
+        // Below the threshold: said once the actuator has settled short of
+        // N (its heating rate times τ under 0.1 % of the temperature N
+        // takes, from 8.6 s at 0.5 A), not while it is still heating.
+        for (secs, said) in [(1.0, false), (8.25, false), (12.0, true), (30.0, true)] {
+            let below = simulate(&inputs(&["supply.current_a=0.5"]), secs, 0.1);
+            assert!(below.snaps.is_empty());
+            let want = said.then_some(Reason::BelowThreshold);
+            assert_eq!(below.reason, want, "{secs} s");
+        }
+        let src = crate::input::Source::built_in("switch").unwrap();
+        let sets = vec!["supply.current_a=0.5".to_string()];
+        let one = build(&load(&src, &sets).unwrap()).unwrap().inputs;
+        assert_eq!(
+            simulate(&one, 30.0, 0.1).reason,
+            Some(Reason::BelowThreshold)
+        );
     }
 
     #[test]
