@@ -263,13 +263,13 @@ fn hatching_fills_a_zone_at_45_degrees() {
 
 #[test]
 fn job_figures_add_up_over_a_panel() {
-    let mut a = reference_plan("laser").stats;
+    let mut a = reference_plan("blade").stats;
     // Not a plan's (always 0): to see the count add.
     a.precedence_violations = 3;
     let mut sum = JobStats::default();
     sum.add(&a);
     sum.add(&a);
-    assert_eq!(sum.profile, "laser");
+    assert_eq!(sum.profile, "blade");
     let two = |x: f64| 2.0 * x;
     assert_eq!(
         [
@@ -303,9 +303,81 @@ fn job_figures_add_up_over_a_panel() {
     );
     // A named total keeps its name.
     let mut named = JobStats {
-        profile: "blade".into(),
+        profile: "laser".into(),
         ..JobStats::default()
     };
     named.add(&a);
-    assert_eq!(named.profile, "blade");
+    assert_eq!(named.profile, "laser");
+}
+
+#[test]
+fn named_features_carry_their_names_into_the_svg() {
+    // Holes, engrave marks, pads and routes (by net: `V+` becomes `V_`)
+    // are named in the design; the SVG gives each path its name as a class
+    // (outlines and folds none).
+    let b = build(&Design::reference()).unwrap();
+    let svg = crate::export::svg::to_string(&b, &crate::export::Options::default());
+    for (class, n) in [
+        ("glue", 3),
+        ("tie", 3),
+        ("pass", 6),
+        ("post_pad", 4),
+        ("flap_pad", 2),
+        ("supply", 1),
+        ("switch_1_out", 2),
+        ("switch_2_out", 2),
+        ("GND", 4),
+        ("V_", 2),
+    ] {
+        assert_eq!(
+            svg.matches(&format!("class=\"{class}\"")).count(),
+            n,
+            "{class}"
+        );
+    }
+    assert_eq!(svg.matches("class=").count(), 29);
+}
+
+#[test]
+fn a_cut_that_frees_material_must_close_unless_it_is_tabbed() {
+    // Open outlines, openings and holes would leave the part hanging; an
+    // outline cut between holding tabs and a perforation dash are open on
+    // purpose.
+    let open = FabPath::line(Point::ZERO, Point::new(10.0, 0.0));
+    let it = |what: What| Item {
+        layer: crate::sheet::Layer::CutOuter,
+        op: Op::Cut,
+        path: open.clone(),
+        part: "frame".into(),
+        what,
+        fold_deg: None,
+    };
+    let plan = |items: Vec<Item>| Plan {
+        items,
+        labels: Vec::new(),
+        stats: JobStats::default(),
+    };
+    let p = plan(vec![
+        it(What::Outline),
+        it(What::Opening),
+        it(What::Hole("tie".into())),
+        it(What::Perforation),
+        it(What::Fold),
+    ]);
+    let found = drc::check_plan(&p, &Profile::default());
+    let msgs: Vec<&str> = found.iter().map(|f| f.message.as_str()).collect();
+    assert_eq!(
+        msgs,
+        vec![
+            "the outline does not close: its ends are 10.000 mm apart",
+            "the opening does not close: its ends are 10.000 mm apart",
+            "the hole tie does not close: its ends are 10.000 mm apart",
+        ]
+    );
+    let tabbed = Profile {
+        tabs: 2,
+        ..Profile::default()
+    };
+    let found = drc::check_plan(&p, &tabbed);
+    assert_eq!(found.len(), 2, "{found:?}");
 }
