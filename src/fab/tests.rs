@@ -239,11 +239,16 @@ fn holding_tabs_leave_gaps_in_the_middle_of_the_longest_sides() {
         (Point::new(10.25, 0.0), Point::new(9.75, 0.0))
     );
     assert_eq!(with_tabs(&c, 0, 0.5), vec![FabPath::closed(c.clone())]);
-    // Sides no longer than three tab widths get none.
+    // Sides no longer than three tab widths get none; 2 mm sides take
+    // 0.5 mm tabs.
     let small = Contour::rect(0.0, 0.0, 1.5, 1.5);
     assert_eq!(
         with_tabs(&small, 2, 0.5),
         vec![FabPath::closed(small.clone())]
+    );
+    assert_eq!(
+        with_tabs(&Contour::rect(0.0, 0.0, 2.0, 2.0), 2, 0.5).len(),
+        2
     );
 }
 
@@ -259,6 +264,11 @@ fn hatching_fills_a_zone_at_45_degrees() {
         let d = *b - *a;
         assert!((d.x.abs() - d.y.abs()).abs() < 2e-3, "{a:?} {b:?}");
     }
+    // A triangle (the fewest corners a zone has) is hatched too: about its
+    // area over the spacing, 50 mm (its corners make it 56).
+    let tri = Contour::polygon(&[Point::ZERO, Point::new(10.0, 0.0), Point::new(0.0, 10.0)]);
+    let total: f64 = hatch(&tri, 1.0).iter().map(|(a, b)| a.distance(*b)).sum();
+    assert!((total - 56.0).abs() < 1.0, "{total}");
 }
 
 #[test]
