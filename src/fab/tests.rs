@@ -391,3 +391,42 @@ fn a_cut_that_frees_material_must_close_unless_it_is_tabbed() {
     let found = drc::check_plan(&p, &tabbed);
     assert_eq!(found.len(), 2, "{found:?}");
 }
+
+#[test]
+fn holding_tabs_on_a_panel_group_each_outline_of_each_copy() {
+    // Two copies side by side with tabbed outlines: each outline's pieces
+    // stand for one contour of their own copy, so each copy's holes are
+    // cut before the pieces of its outline.
+    use kurbo::{Affine, Vec2};
+    let b = build(&Design::reference()).unwrap();
+    let w = b.sheet.bounding_box().width() + 5.0;
+    let two = [
+        b.sheet.clone(),
+        b.sheet.transformed(Affine::translate(Vec2::new(w, 0.0))),
+    ];
+    let tabbed = Profile {
+        tabs: 2,
+        ..Profile::built_in("laser").unwrap()
+    };
+    let refs: Vec<&crate::sheet::Sheet> = two.iter().collect();
+    let p = plan_many(&refs, &tabbed).unwrap();
+    assert_eq!(p.stats.precedence_violations, 0);
+    let x_mid = two[1].bounding_box().x0 - 2.5;
+    for right in [false, true] {
+        let mine = |it: &&Item| (it.path.start().x > x_mid) == right;
+        let first_piece = p
+            .items
+            .iter()
+            .position(|it| mine(&it) && it.what == What::Outline)
+            .unwrap();
+        let last_hole = p
+            .items
+            .iter()
+            .rposition(|it| mine(&it) && matches!(it.what, What::Hole(_)))
+            .unwrap();
+        assert!(
+            last_hole < first_piece,
+            "copy {right}: {last_hole} vs {first_piece}"
+        );
+    }
+}
