@@ -365,9 +365,10 @@ pub fn fit(inp: &Inputs, points: &[Point]) -> Result<Fit, InputError> {
                 line: None,
                 column: None,
             },
-            message:
-                "no positive C_th and λ fit these points (periods must fall as the current rises)"
-                    .into(),
+            message: format!(
+                "no positive C_th and λ fit these points: each period must be longer than its {:.3} s of snaps (2 × model.snap_duration_s) and fall as the current rises",
+                2.0 * inp.snap_duration_s
+            ),
         });
     }
     // Back to the constants at the design's length, then the reference.

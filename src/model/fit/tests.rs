@@ -316,3 +316,45 @@ fn csv_comments_are_skipped_and_one_current_or_too_many_rows_refused() {
     big.truncate(big.trim_end().rfind('\n').unwrap() + 1);
     assert_eq!(read_csv("d.csv", &big).unwrap().len(), MAX_POINTS);
 }
+
+#[test]
+fn constants_fitted_on_a_longer_actuator_are_given_at_the_reference_length() {
+    // Model data from an 80 mm actuator (the constants scale with length
+    // from the template's 69 mm): the fit gives them back at 69 mm.
+    let sets = vec!["actuator.length_mm=80".to_string()];
+    let inp = build(&load(&Source::reference(), &sets).unwrap())
+        .unwrap()
+        .inputs;
+    assert_eq!(inp.actuators[0].length_mm, 80.0);
+    let data: Vec<(f64, f64)> = [0.55, 0.6, 0.65]
+        .iter()
+        .map(|&i| {
+            let mut x = inp.clone();
+            x.current_a = i;
+            (i, crate::model::predict(&x).t_osc_leftover_s.unwrap())
+        })
+        .collect();
+    let f = fit(&inp, &pts(&data)).unwrap();
+    assert!((f.c_th / 2.99e-2 - 1.0).abs() < 1e-4, "{}", f.c_th);
+    assert!((f.lambda / 2.31e-2 - 1.0).abs() < 1e-4, "{}", f.lambda);
+    let c = f.comparison.unwrap();
+    assert!((c.c_th / 2.99e-2 - 1.0).abs() < 1e-3, "{}", c.c_th);
+    assert!((c.lambda / 2.31e-2 - 1.0).abs() < 1e-3, "{}", c.lambda);
+    // Three points: r is fitted, but no degrees of freedom are left for an
+    // F test or r's uncertainty.
+    assert!(c.f_statistic.is_none() && c.p_value.is_none());
+    assert!(c.cooling_ratio_uncertainty.is_none());
+}
+
+#[test]
+fn periods_shorter_than_the_snaps_fit_no_constants() {
+    // With 1 s snaps a period holds 2 s of snapping; measured periods of
+    // 1.5 s leave no heating time to fit.
+    let sets = vec!["model.snap_duration_s=1".to_string()];
+    let inp = build(&load(&Source::reference(), &sets).unwrap())
+        .unwrap()
+        .inputs;
+    let e = fit(&inp, &pts(&[(0.60, 1.5), (0.63, 1.4)])).unwrap_err();
+    assert!(e.to_string().contains("no positive C_th and λ"), "{e}");
+    assert!(e.to_string().contains("2.000 s of snaps"), "{e}");
+}
