@@ -358,3 +358,51 @@ fn periods_shorter_than_the_snaps_fit_no_constants() {
     assert!(e.to_string().contains("no positive C_th and λ"), "{e}");
     assert!(e.to_string().contains("2.000 s of snaps"), "{e}");
 }
+
+#[test]
+fn the_uncertainties_are_the_least_squares_covariance_of_the_curve() {
+    // Noisy data on an 80 mm actuator: s² (JᵀJ)⁻¹ with J the derivatives of
+    // the fitted curve in C_th and λ (taken here through `curve`, at the
+    // reference length the constants are reported at) and s² = RSS/(n−2).
+    let sets = vec!["actuator.length_mm=80".to_string()];
+    let inp = build(&load(&Source::reference(), &sets).unwrap())
+        .unwrap()
+        .inputs;
+    let noise = [0.01, -0.012, 0.008, -0.005, 0.011];
+    let data: Vec<(f64, f64)> = [0.55, 0.58, 0.6, 0.62, 0.65]
+        .iter()
+        .zip(noise)
+        .map(|(&i, e)| {
+            let mut x = inp.clone();
+            x.current_a = i;
+            (
+                i,
+                crate::model::predict(&x).t_osc_leftover_s.unwrap() * (1.0 + e),
+            )
+        })
+        .collect();
+    let data = pts(&data);
+    let f = fit(&inp, &data).unwrap();
+    let at = |c: f64, l: f64, i: f64| {
+        let mut g = f.clone();
+        (g.c_th, g.lambda, g.tau_s) = (c, l, c / l);
+        curve(&inp, &g, i).unwrap()
+    };
+    let (hc, hl) = (f.c_th * 1e-5, f.lambda * 1e-5);
+    let mut jtj = [[0.0; 2]; 2];
+    for p in &data {
+        let i = p.current_a;
+        let dc = (at(f.c_th + hc, f.lambda, i) - at(f.c_th - hc, f.lambda, i)) / (2.0 * hc);
+        let dl = (at(f.c_th, f.lambda + hl, i) - at(f.c_th, f.lambda - hl, i)) / (2.0 * hl);
+        jtj[0][0] += dc * dc;
+        jtj[0][1] += dc * dl;
+        jtj[1][1] += dl * dl;
+    }
+    let det = jtj[0][0] * jtj[1][1] - jtj[0][1] * jtj[0][1];
+    let s2 = rss_of(&inp, &f, &data) / 3.0;
+    let uc = (s2 * jtj[1][1] / det).sqrt();
+    let ul = (s2 * jtj[0][0] / det).sqrt();
+    let (gc, gl) = (f.c_th_uncertainty.unwrap(), f.lambda_uncertainty.unwrap());
+    assert!((gc / uc - 1.0).abs() < 1e-4, "{gc} vs {uc}");
+    assert!((gl / ul - 1.0).abs() < 1e-4, "{gl} vs {ul}");
+}
