@@ -570,3 +570,57 @@ fn a_short_slot_is_as_wide_as_its_ends_and_a_speck_of_a_hole_is_too_narrow() {
     assert_eq!(r.len(), 1, "{r:?}");
     assert_eq!(r[0].0, Rule::NarrowFeature, "{r:?}");
 }
+
+#[test]
+fn a_hole_exactly_the_minimum_feature_across_passes_and_one_under_it_does_not() {
+    // The laser's minimum feature is 0.3 mm: a 0.3 mm hole is on the
+    // limit and passes; 0.299 mm is under it.
+    let laser = Profile::built_in("laser").unwrap();
+    assert_eq!(laser.min_feature_mm, 0.3);
+    let narrow = |d: f64| {
+        rules(
+            &square_with_hole(Contour::circle(Point::new(10.0, 10.0), d / 2.0)),
+            &laser,
+        )
+        .into_iter()
+        .filter(|(r, _)| *r == Rule::NarrowFeature)
+        .count()
+    };
+    assert_eq!(narrow(0.3), 0);
+    assert_eq!(narrow(0.299), 1);
+}
+
+#[test]
+fn a_contour_that_touches_itself_at_a_vertex_does_not_cross() {
+    // A square whose bottom edge is notched up to touch the top edge at one
+    // point: the notch's apex lies on the top edge (a pinch, which the
+    // width rule measures), not across it.
+    let pts = [
+        (0.0, 0.0),
+        (4.0, 0.0),
+        (5.0, 10.0),
+        (6.0, 0.0),
+        (10.0, 0.0),
+        (10.0, 10.0),
+        (0.0, 10.0),
+    ]
+    .map(|(x, y)| Point::new(x, y));
+    assert!(self_intersection(&Contour::polygon(&pts)).is_none());
+    // Pushed 0.1 mm further it crosses.
+    let mut over = pts;
+    over[2] = Point::new(5.0, 10.1);
+    assert!(self_intersection(&Contour::polygon(&over)).is_some());
+    // The same from the top down: the apex now ends the later segment and
+    // touches the earlier bottom edge.
+    let down = [
+        (0.0, 0.0),
+        (10.0, 0.0),
+        (10.0, 10.0),
+        (6.0, 10.0),
+        (5.0, 0.0),
+        (4.0, 10.0),
+        (0.0, 10.0),
+    ]
+    .map(|(x, y)| Point::new(x, y));
+    assert!(self_intersection(&Contour::polygon(&down)).is_none());
+}
