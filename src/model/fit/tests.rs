@@ -344,6 +344,13 @@ fn constants_fitted_on_a_longer_actuator_are_given_at_the_reference_length() {
     // F test or r's uncertainty.
     assert!(c.f_statistic.is_none() && c.p_value.is_none());
     assert!(c.cooling_ratio_uncertainty.is_none());
+    // The fitted constants, put back at 80 mm, predict the fitted curve.
+    for i in [0.55, 0.6, 0.65] {
+        let mut x = apply(&inp, &f);
+        x.current_a = i;
+        let t = crate::model::predict(&x).t_osc_leftover_s.unwrap();
+        assert!((t - curve(&inp, &f, i).unwrap()).abs() < 1e-9, "{i} A");
+    }
 }
 
 #[test]
