@@ -337,7 +337,7 @@ fn constants_fitted_on_a_longer_actuator_are_given_at_the_reference_length() {
     let f = fit(&inp, &pts(&data)).unwrap();
     assert!((f.c_th / 2.99e-2 - 1.0).abs() < 1e-4, "{}", f.c_th);
     assert!((f.lambda / 2.31e-2 - 1.0).abs() < 1e-4, "{}", f.lambda);
-    let c = f.comparison.unwrap();
+    let c = f.comparison.clone().unwrap();
     assert!((c.c_th / 2.99e-2 - 1.0).abs() < 1e-3, "{}", c.c_th);
     assert!((c.lambda / 2.31e-2 - 1.0).abs() < 1e-3, "{}", c.lambda);
     // Three points: r is fitted, but no degrees of freedom are left for an
