@@ -67,6 +67,31 @@ fn seg_intersect(a: Point, b: Point, c: Point, d: Point) -> Option<Point> {
     (t > eps && t < 1.0 - eps && u > eps && u < 1.0 - eps).then(|| a + r * t)
 }
 
+/// Whether the segment a-b runs through the inside of `hole` (its points
+/// `pts`): it meets the hole's edges at some parameters along a-b (through
+/// a vertex too, which a strict crossing test misses), and the middle of a
+/// piece between two of them, or between an end and one, is inside.
+fn runs_through(a: Point, b: Point, pts: &[Point], hole: &Contour) -> bool {
+    let r = b - a;
+    let mut ts = vec![0.0, 1.0];
+    for k in 0..pts.len() {
+        let (c, d) = (pts[k], pts[(k + 1) % pts.len()]);
+        let s = d - c;
+        let den = r.cross(s);
+        if den.abs() < 1e-12 {
+            continue;
+        }
+        let t = (c - a).cross(s) / den;
+        let u = (c - a).cross(r) / den;
+        if (0.0..=1.0).contains(&t) && (-1e-9..=1.0 + 1e-9).contains(&u) {
+            ts.push(t);
+        }
+    }
+    ts.sort_by(f64::total_cmp);
+    ts.windows(2)
+        .any(|w| w[1] - w[0] > 1e-9 && hole.contains(a + r * (0.5 * (w[0] + w[1]))))
+}
+
 fn self_intersection(c: &Contour) -> Option<Point> {
     let pts = c.flatten(0.01);
     let n = pts.len();
@@ -217,9 +242,7 @@ pub fn check(sheet: &Sheet, profile: &Profile, stock_mm: Option<(f64, f64)>) -> 
             if !fold_box.overlaps(*hole_box) {
                 continue;
             }
-            let crosses = (0..pts.len())
-                .any(|k| seg_intersect(f.a, f.b, pts[k], pts[(k + 1) % pts.len()]).is_some())
-                || h.contour.contains(f.a.midpoint(f.b));
+            let crosses = runs_through(f.a, f.b, pts, &h.contour);
             if crosses {
                 out.push(Finding {
                     severity: Severity::Error,

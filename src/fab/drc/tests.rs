@@ -624,3 +624,75 @@ fn a_contour_that_touches_itself_at_a_vertex_does_not_cross() {
     .map(|(x, y)| Point::new(x, y));
     assert!(self_intersection(&Contour::polygon(&down)).is_none());
 }
+
+#[test]
+fn a_fold_end_exactly_a_micrometre_off_the_edge_or_a_fold_is_off_it() {
+    // The tolerance is under 1 µm: an end exactly 1 µm away is loose.
+    let fold = |a: Point, b: Point| Fold {
+        a,
+        b,
+        angle_deg: 90.0,
+        faces: [0, 1],
+        part: "p".into(),
+    };
+    let loose = |s: &Sheet| {
+        rules(s, &Profile::default())
+            .iter()
+            .filter(|(k, _)| *k == Rule::FoldEnd)
+            .count()
+    };
+    // Below the bottom edge by exactly 1 µm (the fold runs on down from
+    // the top edge).
+    let mut s = sheet(vec![
+        face("a", Contour::rect(-10.0, 0.0, 10.0, 10.0)),
+        face("b", Contour::rect(0.0, 0.0, 10.0, 10.0)),
+    ]);
+    s.folds
+        .push(fold(Point::new(0.0, -1e-6), Point::new(0.0, 10.0)));
+    assert_eq!(loose(&s), 1);
+    s.folds[0].a = Point::new(0.0, 0.0);
+    assert_eq!(loose(&s), 0);
+    // Short of another fold (at x = 1 µm) by exactly 1 µm.
+    let mut s = sheet(vec![face("a", Contour::rect(-10.0, 0.0, 20.0, 10.0))]);
+    s.folds
+        .push(fold(Point::new(1e-6, 0.0), Point::new(1e-6, 10.0)));
+    s.folds
+        .push(fold(Point::new(-10.0, 5.0), Point::new(0.0, 5.0)));
+    assert_eq!(loose(&s), 1);
+    s.folds[1].b = Point::new(1e-6, 5.0);
+    assert_eq!(loose(&s), 0);
+}
+
+#[test]
+fn a_fold_crossing_a_hole_off_its_middle_is_found() {
+    // The hole sits near one end of the fold, so the fold's midpoint is
+    // outside it: the crossing itself must be found.
+    let mut s = square_with_hole(Contour::circle(Point::new(10.0, 3.0), 1.0));
+    s.folds.push(Fold {
+        a: Point::new(10.0, 0.0),
+        b: Point::new(10.0, 20.0),
+        angle_deg: 90.0,
+        faces: [0, 0],
+        part: "p".into(),
+    });
+    let r = rules(&s, &Profile::default());
+    assert!(
+        r.iter()
+            .any(|(k, m)| *k == Rule::FoldCrossesHole && m.contains("`h`")),
+        "{r:?}"
+    );
+    let crosses = |a: (f64, f64), b: (f64, f64)| {
+        let mut t = s.clone();
+        t.folds[0].a = Point::new(a.0, a.1);
+        t.folds[0].b = Point::new(b.0, b.1);
+        rules(&t, &Profile::default())
+            .iter()
+            .any(|(k, _)| *k == Rule::FoldCrossesHole)
+    };
+    // A fold that ends inside the hole runs into it.
+    assert!(crosses((10.0, 0.0), (10.0, 3.0)));
+    // One that passes beside it, or stops short of it on a line that would
+    // reach it, does not (their boxes overlap the hole's).
+    assert!(!crosses((11.0, 0.0), (17.0, 6.0)));
+    assert!(!crosses((7.0, 0.0), (9.2, 2.2)));
+}
