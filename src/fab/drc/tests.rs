@@ -696,3 +696,61 @@ fn a_fold_crossing_a_hole_off_its_middle_is_found() {
     assert!(!crosses((11.0, 0.0), (17.0, 6.0)));
     assert!(!crosses((7.0, 0.0), (9.2, 2.2)));
 }
+
+#[test]
+fn a_narrow_feature_is_laid_to_the_part_it_is_on() {
+    // A 20 × 10 mm frame with a 0.5 mm strip of a flap joined to its right
+    // edge: under the blade's 0.8 mm minimum the strip is too narrow, and
+    // the finding names the flap, not the frame.
+    let mut frame = face("a", Contour::rect(0.0, 0.0, 20.0, 10.0));
+    frame.part = "frame".into();
+    let mut flap = face("b", Contour::rect(20.0, 4.75, 30.0, 0.5));
+    flap.part = "flap".into();
+    let mut s = sheet(vec![frame, flap]);
+    s.folds.push(Fold {
+        a: Point::new(20.0, 4.75),
+        b: Point::new(20.0, 5.25),
+        angle_deg: 0.0,
+        faces: [0, 1],
+        part: "frame".into(),
+    });
+    let found: Vec<Finding> = check(&s, &Profile::built_in("blade").unwrap(), None)
+        .into_iter()
+        .filter(|f| f.rule == Rule::NarrowFeature)
+        .collect();
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(found[0].part, "flap");
+}
+
+#[test]
+fn pads_that_meet_over_too_little_copper_for_the_profile_are_reported() {
+    // The reference's contacts meet over more copper than any built-in
+    // profile asks; a profile asking for 1000 mm² finds each short.
+    let b = crate::build::build(&crate::input::Design::reference()).unwrap();
+    let pads = |min: f64| {
+        let p = Profile {
+            pad_overlap_min_mm2: min,
+            ..Profile::default()
+        };
+        check_design(&b, &p, None)
+            .into_iter()
+            .filter(|f| f.rule == Rule::PadOverlap)
+            .map(|f| f.message)
+            .collect::<Vec<String>>()
+    };
+    assert!(pads(10.0).is_empty());
+    let short = pads(1000.0);
+    let meeting = b
+        .circuit
+        .contacts
+        .iter()
+        .filter(|c| c.meets_in.is_some())
+        .count();
+    assert!(meeting >= 2);
+    assert_eq!(short.len(), meeting, "{short:?}");
+    assert!(
+        short[0].contains("less than the plain profile's 1000.0 mm²"),
+        "{}",
+        short[0]
+    );
+}
