@@ -576,3 +576,26 @@ fn reason_words(inp: &Inputs, v: &limits::Verdict, stall: Option<&Stall>) -> Vec
 pub fn amps(v: Option<f64>) -> String {
     v.map_or("none".to_string(), |a| format!("{a:.4}"))
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::input::{load, Source};
+
+    #[test]
+    fn the_water_preset_gives_the_measured_underwater_period() {
+        // λ of the water preset is chosen so that Eq. 2 gives the paper's
+        // 1.21 s at 1.58 A; it comes out 0.195 W/°C.
+        let lambda = super::water_lambda_w_per_c();
+        assert!((lambda - 0.1950).abs() < 5e-4, "{lambda}");
+        let sets = [
+            "environment.preset=water",
+            "supply.current_a=1.58",
+            "model.heat=eq2",
+        ]
+        .map(String::from);
+        let b = crate::build::build(&load(&Source::reference(), &sets).unwrap()).unwrap();
+        assert_eq!(b.inputs.actuators[0].lambda_w_per_c, lambda);
+        let t = b.prediction.t_osc_eq2_s.unwrap();
+        assert!((t - 1.21).abs() < 1e-6, "{t}");
+    }
+}
