@@ -430,3 +430,44 @@ fn holding_tabs_on_a_panel_group_each_outline_of_each_copy() {
         );
     }
 }
+
+#[test]
+fn a_laser_set_to_score_its_valleys_times_them_at_its_scoring_speed() {
+    // A design script may keep the laser's speeds and score the valleys:
+    // the job time is travel at 300 mm/s, cuts at 20, scores at 60,
+    // engraving at 100, and 0.02 s a pierce (scores pierce too).
+    let b = build(&Design::reference()).unwrap();
+    let p = Profile {
+        valley: crate::fab::profile::FoldStyle::Score,
+        ..Profile::built_in("laser").unwrap()
+    };
+    let s = plan(&b.sheet, &p).unwrap().stats;
+    assert!(s.score_length_mm > 100.0, "{}", s.score_length_mm);
+    let scores = plan(&b.sheet, &p)
+        .unwrap()
+        .items
+        .iter()
+        .filter(|i| i.op == Op::Score)
+        .count();
+    let want = s.travel_length_mm / 300.0
+        + s.cut_length_mm / 20.0
+        + s.score_length_mm / 60.0
+        + s.engrave_length_mm / 100.0
+        + (s.pierces + scores) as f64 * 0.02
+        + engraved_pierces(&b.sheet, &p) as f64 * 0.02;
+    assert!(
+        (s.job_time_s - want).abs() < 1e-9,
+        "{} vs {want}",
+        s.job_time_s
+    );
+}
+
+/// Engrave paths of a plan (each is a pierce of the job time).
+fn engraved_pierces(sheet: &crate::sheet::Sheet, p: &Profile) -> usize {
+    plan(sheet, p)
+        .unwrap()
+        .items
+        .iter()
+        .filter(|i| i.op == Op::Engrave)
+        .count()
+}
