@@ -246,23 +246,29 @@ mod tests {
         assert!((r - 0.0001).abs() < 1e-9, "{r}");
     }
 
-    #[test]
-    fn an_arc_meeting_a_line_at_a_corner_goes_through_the_polygon_offset() {
-        // A 10 × 10 square whose top bulges up in a shallow arc: the arc
-        // meets the sides at a corner, which has no exact offset, so the
-        // whole outline is offset as a polygon (no arcs left).
+    /// A 10 × 10 mm square, counter-clockwise, whose top bulges up in a
+    /// shallow arc (bulge 0.3) that meets the sides at corners.
+    fn bulging_square() -> Contour {
         let v = |x, y, b| Vertex {
             p: Point::new(x, y),
             bulge: b,
         };
-        let c = Contour {
+        Contour {
             vertices: vec![
                 v(0.0, 0.0, 0.0),
                 v(10.0, 0.0, 0.0),
                 v(10.0, 10.0, 0.3),
                 v(0.0, 10.0, 0.0),
             ],
-        };
+        }
+    }
+
+    #[test]
+    fn an_arc_meeting_a_line_at_a_corner_goes_through_the_polygon_offset() {
+        // A 10 × 10 square whose top bulges up in a shallow arc: the arc
+        // meets the sides at a corner, which has no exact offset, so the
+        // whole outline is offset as a polygon (no arcs left).
+        let c = bulging_square();
         let o = offset_right(&c, 0.1).unwrap();
         assert_eq!(o, polygon(&c, 0.1).unwrap());
         assert!(o.vertices.iter().all(|v| v.bulge == 0.0));
@@ -323,19 +329,7 @@ mod tests {
         // The bulging square of the test above run clockwise, as a hole:
         // it shrinks by the kerf all round and still runs clockwise, so
         // the cut keeps its material on the same side.
-        let v = |x, y, b| Vertex {
-            p: Point::new(x, y),
-            bulge: b,
-        };
-        let c = Contour {
-            vertices: vec![
-                v(0.0, 0.0, 0.0),
-                v(10.0, 0.0, 0.0),
-                v(10.0, 10.0, 0.3),
-                v(0.0, 10.0, 0.0),
-            ],
-        }
-        .reversed();
+        let c = bulging_square().reversed();
         assert!(!c.is_ccw());
         let o = offset_right(&c, 0.1).unwrap();
         assert!(!o.is_ccw());

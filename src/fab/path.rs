@@ -138,28 +138,27 @@ mod tests {
         assert!(!FabPath::closed(Contour::rect(0.0, 0.0, 1.0, 1.0)).is_straight_line());
     }
 
+    /// An open path through (x, y) points, each with the bulge of the
+    /// segment it starts.
+    fn open(v: &[(f64, f64, f64)]) -> FabPath {
+        FabPath {
+            vertices: v
+                .iter()
+                .map(|&(x, y, bulge)| Vertex {
+                    p: Point::new(x, y),
+                    bulge,
+                })
+                .collect(),
+            closed: false,
+        }
+    }
+
     #[test]
     fn lengths_count_arcs_exactly_and_the_closing_edge_once() {
         let square = FabPath::closed(Contour::rect(0.0, 0.0, 10.0, 5.0));
         assert!((square.length_mm() - 30.0).abs() < 1e-12);
         // A half circle over a 10 mm chord (bulge 1), then 5 mm straight.
-        let hook = FabPath {
-            vertices: vec![
-                Vertex {
-                    p: Point::new(0.0, 0.0),
-                    bulge: 1.0,
-                },
-                Vertex {
-                    p: Point::new(10.0, 0.0),
-                    bulge: 0.0,
-                },
-                Vertex {
-                    p: Point::new(10.0, 5.0),
-                    bulge: 0.0,
-                },
-            ],
-            closed: false,
-        };
+        let hook = open(&[(0.0, 0.0, 1.0), (10.0, 0.0, 0.0), (10.0, 5.0, 0.0)]);
         let want = 5.0 * std::f64::consts::PI + 5.0;
         assert!(
             (hook.length_mm() - want).abs() < 1e-12,
@@ -172,23 +171,7 @@ mod tests {
     fn a_reversed_open_path_runs_the_same_arcs_the_other_way() {
         // Each segment's bulge moves to its other end and changes sign (an
         // arc run backwards turns the other way); the last bulge is 0.
-        let p = FabPath {
-            vertices: vec![
-                Vertex {
-                    p: Point::new(0.0, 0.0),
-                    bulge: 1.0,
-                },
-                Vertex {
-                    p: Point::new(10.0, 0.0),
-                    bulge: 0.5,
-                },
-                Vertex {
-                    p: Point::new(10.0, 5.0),
-                    bulge: 0.3,
-                },
-            ],
-            closed: false,
-        };
+        let p = open(&[(0.0, 0.0, 1.0), (10.0, 0.0, 0.5), (10.0, 5.0, 0.3)]);
         let r = p.reversed();
         let got: Vec<(Point, f64)> = r.vertices.iter().map(|v| (v.p, v.bulge)).collect();
         assert_eq!(

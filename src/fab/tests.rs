@@ -134,7 +134,8 @@ fn each_built_in_profile_plans_the_reference_job_it_describes() {
         ("print", [1284.655, 0.0, 104.0, 74.437], [109, 10]),
         ("origami-sim", [1057.655, 0.0, 104.0, 57.088], [10, 10]),
     ] {
-        let s = reference_plan(name).stats;
+        let plan = reference_plan(name);
+        let s = &plan.stats;
         assert_eq!(s.profile, name);
         let got = [
             s.cut_length_mm,
@@ -148,7 +149,6 @@ fn each_built_in_profile_plans_the_reference_job_it_describes() {
         assert_eq!([s.pierces, s.closed_contours], counts, "{name}");
         // Copper pads and routes: engraved by the laser, drawn for the
         // others, left out for Origami Simulator.
-        let plan = reference_plan(name);
         let ops: Vec<Op> = plan
             .items
             .iter()
@@ -435,39 +435,29 @@ fn holding_tabs_on_a_panel_group_each_outline_of_each_copy() {
 fn a_laser_set_to_score_its_valleys_times_them_at_its_scoring_speed() {
     // A design script may keep the laser's speeds and score the valleys:
     // the job time is travel at 300 mm/s, cuts at 20, scores at 60,
-    // engraving at 100, and 0.02 s a pierce (scores pierce too).
+    // engraving at 100, and 0.02 s a pierce (each score and engraving
+    // pierces too).
     let b = build(&Design::reference()).unwrap();
     let p = Profile {
         valley: crate::fab::profile::FoldStyle::Score,
         ..Profile::built_in("laser").unwrap()
     };
-    let s = plan(&b.sheet, &p).unwrap().stats;
+    let job = plan(&b.sheet, &p).unwrap();
+    let s = &job.stats;
     assert!(s.score_length_mm > 100.0, "{}", s.score_length_mm);
-    let scores = plan(&b.sheet, &p)
-        .unwrap()
+    let marks = job
         .items
         .iter()
-        .filter(|i| i.op == Op::Score)
+        .filter(|i| matches!(i.op, Op::Score | Op::Engrave))
         .count();
     let want = s.travel_length_mm / 300.0
         + s.cut_length_mm / 20.0
         + s.score_length_mm / 60.0
         + s.engrave_length_mm / 100.0
-        + (s.pierces + scores) as f64 * 0.02
-        + engraved_pierces(&b.sheet, &p) as f64 * 0.02;
+        + (s.pierces + marks) as f64 * 0.02;
     assert!(
         (s.job_time_s - want).abs() < 1e-9,
         "{} vs {want}",
         s.job_time_s
     );
-}
-
-/// Engrave paths of a plan (each is a pierce of the job time).
-fn engraved_pierces(sheet: &crate::sheet::Sheet, p: &Profile) -> usize {
-    plan(sheet, p)
-        .unwrap()
-        .items
-        .iter()
-        .filter(|i| i.op == Op::Engrave)
-        .count()
 }

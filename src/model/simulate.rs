@@ -305,10 +305,17 @@ mod tests {
     use crate::input::{load, Source};
 
     fn inputs(sets: &[&str]) -> Inputs {
+        template_inputs(Source::reference(), sets)
+    }
+
+    /// The one-switch template's inputs with `--set` values.
+    fn switch_inputs(sets: &[&str]) -> Inputs {
+        template_inputs(Source::built_in("switch").unwrap(), sets)
+    }
+
+    fn template_inputs(src: Source, sets: &[&str]) -> Inputs {
         let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-        build(&load(&Source::reference(), &sets).unwrap())
-            .unwrap()
-            .inputs
+        build(&load(&src, &sets).unwrap()).unwrap().inputs
     }
 
     #[test]
@@ -476,9 +483,7 @@ mod tests {
             let want = said.then_some(Reason::BelowThreshold);
             assert_eq!(below.reason, want, "{secs} s");
         }
-        let src = crate::input::Source::built_in("switch").unwrap();
-        let sets = vec!["supply.current_a=0.5".to_string()];
-        let one = build(&load(&src, &sets).unwrap()).unwrap().inputs;
+        let one = switch_inputs(&["supply.current_a=0.5"]);
         assert_eq!(
             simulate(&one, 30.0, 0.1).reason,
             Some(Reason::BelowThreshold)
@@ -514,8 +519,7 @@ mod tests {
 
     #[test]
     fn one_switch_opens_once_after_its_delay() {
-        let src = crate::input::Source::built_in("switch").unwrap();
-        let inp = build(&load(&src, &[]).unwrap()).unwrap().inputs;
+        let inp = switch_inputs(&[]);
         let sim = simulate(&inp, 20.0, 0.05);
         let delay = crate::model::predict(&inp).delay_s.unwrap();
         assert_eq!(sim.snaps.len(), 1);

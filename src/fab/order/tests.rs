@@ -322,6 +322,20 @@ fn the_lower_bound_is_the_spanning_tree_of_the_entry_points() {
 /// the lower bound, mm; on one sheet and on six copies side by side (the
 /// tour part by part wins on both; see the nested panel below for the
 /// tour across parts).
+/// A job's travel, nearest-neighbour travel and lower bound are `want` to
+/// 0.001 mm, and no item is cut after an outline around it.
+fn assert_travel(s: &crate::fab::JobStats, want: [f64; 3], what: &str) {
+    let got = [
+        s.travel_length_mm,
+        s.travel_greedy_mm,
+        s.travel_lower_bound_mm,
+    ];
+    for (g, w) in got.iter().zip(want) {
+        assert!((g - w).abs() < 1e-3, "{what}: {got:?}");
+    }
+    assert_eq!(s.precedence_violations, 0, "{what}");
+}
+
 #[test]
 fn the_reference_plans_travel_what_the_report_says() {
     use crate::build::build;
@@ -360,15 +374,7 @@ fn the_reference_plans_travel_what_the_report_says() {
             Profile::built_in(profile).unwrap()
         };
         let s = plan_many(&refs, &prof).unwrap().stats;
-        let got = [
-            s.travel_length_mm,
-            s.travel_greedy_mm,
-            s.travel_lower_bound_mm,
-        ];
-        for (g, w) in got.iter().zip(want) {
-            assert!((g - w).abs() < 1e-3, "{profile}, {n} copies: {got:?}");
-        }
-        assert_eq!(s.precedence_violations, 0);
+        assert_travel(&s, want, &format!("{profile}, {n} copies"));
     }
 }
 
@@ -509,15 +515,7 @@ fn a_nested_panel_takes_the_tour_across_parts() {
         let s = plan_many(&refs, &Profile::built_in("laser").unwrap())
             .unwrap()
             .stats;
-        let got = [
-            s.travel_length_mm,
-            s.travel_greedy_mm,
-            s.travel_lower_bound_mm,
-        ];
-        for (g, w) in got.iter().zip(want) {
-            assert!((g - w).abs() < 1e-3, "{n} copies: {got:?}");
-        }
-        assert_eq!(s.precedence_violations, 0);
+        assert_travel(&s, want, &format!("{n} nested copies"));
     }
 }
 

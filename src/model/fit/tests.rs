@@ -4,10 +4,52 @@ use crate::build::build;
 use crate::input::{load, Source};
 
 fn inputs() -> Inputs {
-    build(&load(&Source::reference(), &[]).unwrap())
+    inputs_with(&[])
+}
+
+/// The reference's model inputs with `--set` values.
+fn inputs_with(sets: &[&str]) -> Inputs {
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    build(&load(&Source::reference(), &sets).unwrap())
         .unwrap()
         .inputs
 }
+
+/// Measured points made by the model of `inp` at `currents`: each
+/// period (Eq. 2's when `eq2`, else leftover heat's) times 1 + its noise.
+fn model_points(inp: &Inputs, currents: &[f64], noise: &[f64], eq2: bool) -> Vec<Point> {
+    let data: Vec<(f64, f64)> = currents
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let mut x = inp.clone();
+            x.current_a = i;
+            let p = crate::model::predict(&x);
+            let t = if eq2 {
+                p.t_osc_eq2_s
+            } else {
+                p.t_osc_leftover_s
+            };
+            (i, t.unwrap() * (1.0 + noise.get(k).copied().unwrap_or(0.0)))
+        })
+        .collect();
+    pts(&data)
+}
+
+/// The fitted constants put into `inp` predict the fitted curve.
+fn assert_apply_predicts_the_curve(inp: &Inputs, f: &Fit) {
+    for i in [0.55, 0.6, 0.65] {
+        let mut x = apply(inp, f);
+        x.current_a = i;
+        let t = crate::model::predict(&x).t_osc_leftover_s.unwrap();
+        assert!((t - curve(inp, f, i).unwrap()).abs() < 1e-9, "{i} A");
+    }
+}
+
+/// The ±1 % noise of the noisy data sets.
+const NOISE: [f64; 6] = [0.01, -0.012, 0.008, -0.005, 0.011, -0.009];
+/// The currents of the six-point data sets, A.
+const SIX_A: [f64; 6] = [0.55, 0.57, 0.6, 0.62, 0.65, 0.7];
 
 fn pts(v: &[(f64, f64)]) -> Vec<Point> {
     v.iter()
@@ -34,9 +76,7 @@ fn the_default_model_fits_both_measured_points() {
 
 #[test]
 fn the_two_measured_points_give_the_refit() {
-    let eq2 = build(&load(&Source::reference(), &["model.heat=eq2".into()]).unwrap())
-        .unwrap()
-        .inputs;
+    let eq2 = inputs_with(&["model.heat=eq2"]);
     let f = fit(&eq2, &pts(&[(0.60, 3.93), (0.63, 3.15)])).unwrap();
     assert!((f.c_th - 2.77e-2).abs() < 0.005e-2, "{}", f.c_th);
     assert!((f.lambda - 2.30e-2).abs() < 0.005e-2, "{}", f.lambda);
@@ -47,15 +87,7 @@ fn the_two_measured_points_give_the_refit() {
 #[test]
 fn noise_free_model_data_recovers_the_constants() {
     let inp = inputs();
-    let data: Vec<(f64, f64)> = [0.55, 0.57, 0.6, 0.62, 0.65, 0.7]
-        .iter()
-        .map(|&i| {
-            let mut x = inp.clone();
-            x.current_a = i;
-            (i, crate::model::predict(&x).t_osc_leftover_s.unwrap())
-        })
-        .collect();
-    let f = fit(&inp, &pts(&data)).unwrap();
+    let f = fit(&inp, &model_points(&inp, &SIX_A, &[], false)).unwrap();
     assert!((f.c_th / 2.99e-2 - 1.0).abs() < 1e-4, "{}", f.c_th);
     assert!((f.lambda / 2.31e-2 - 1.0).abs() < 1e-4, "{}", f.lambda);
     assert!(f.r2.unwrap() > 0.999_999);
@@ -79,20 +111,8 @@ fn noise_free_model_data_recovers_the_constants() {
 fn eq2_data_prefer_eq2_or_a_fast_cooling() {
     // Noisy Eq. 2 data: a fitted r comes out large (fast cooling).
     let inp = inputs();
-    let noise = [0.01, -0.012, 0.008, -0.005, 0.011, -0.009];
-    let data: Vec<(f64, f64)> = [0.55, 0.57, 0.6, 0.62, 0.65, 0.7]
-        .iter()
-        .zip(noise)
-        .map(|(&i, e)| {
-            let mut x = inp.clone();
-            x.current_a = i;
-            (
-                i,
-                crate::model::predict(&x).t_osc_eq2_s.unwrap() * (1.0 + e),
-            )
-        })
-        .collect();
-    let c = fit(&inp, &pts(&data)).unwrap().comparison.unwrap();
+    let data = model_points(&inp, &SIX_A, &NOISE, true);
+    let c = fit(&inp, &data).unwrap().comparison.unwrap();
     assert!(c.cooling_ratio > 5.0, "{}", c.cooling_ratio);
     assert!(
         c.aic_leftover > c.aic_eq2 - 2.0,
@@ -136,21 +156,7 @@ fn noisy_fit() -> &'static Fit {
 
 /// Six points from the reference model at 0.55–0.70 A with ±1 % noise.
 fn noisy() -> Vec<Point> {
-    let inp = inputs();
-    let noise = [0.01, -0.012, 0.008, -0.005, 0.011, -0.009];
-    let data: Vec<(f64, f64)> = [0.55, 0.57, 0.6, 0.62, 0.65, 0.7]
-        .iter()
-        .zip(noise)
-        .map(|(&i, e)| {
-            let mut x = inp.clone();
-            x.current_a = i;
-            (
-                i,
-                crate::model::predict(&x).t_osc_leftover_s.unwrap() * (1.0 + e),
-            )
-        })
-        .collect();
-    pts(&data)
+    model_points(&inputs(), &SIX_A, &NOISE, false)
 }
 
 /// Residual sum of squares of the curve with `f`'s constants, s².
@@ -187,12 +193,7 @@ fn a_noisy_fit_reports_the_quality_of_its_own_curve() {
         assert!(rss_of(&inp, &g, &data) > rss, "{dc} {dl}");
     }
     // The fitted design predicts the fitted curve.
-    for i in [0.55, 0.6, 0.65] {
-        let mut x = apply(&inp, f);
-        x.current_a = i;
-        let t = crate::model::predict(&x).t_osc_leftover_s.unwrap();
-        assert!((t - curve(&inp, f, i).unwrap()).abs() < 1e-9, "{i} A");
-    }
+    assert_apply_predicts_the_curve(&inp, f);
 }
 
 #[test]
@@ -266,9 +267,7 @@ heat = \"leftover\"
 
 #[test]
 fn two_points_leave_no_degrees_of_freedom_and_eq2_no_cooling_ratio() {
-    let eq2 = build(&load(&Source::reference(), &["model.heat=eq2".into()]).unwrap())
-        .unwrap()
-        .inputs;
+    let eq2 = inputs_with(&["model.heat=eq2"]);
     let f = fit(&eq2, &pts(&[(0.60, 3.93), (0.63, 3.15)])).unwrap();
     let s = summary(&f);
     assert!(
@@ -321,20 +320,9 @@ fn csv_comments_are_skipped_and_one_current_or_too_many_rows_refused() {
 fn constants_fitted_on_a_longer_actuator_are_given_at_the_reference_length() {
     // Model data from an 80 mm actuator (the constants scale with length
     // from the template's 69 mm): the fit gives them back at 69 mm.
-    let sets = vec!["actuator.length_mm=80".to_string()];
-    let inp = build(&load(&Source::reference(), &sets).unwrap())
-        .unwrap()
-        .inputs;
+    let inp = inputs_with(&["actuator.length_mm=80"]);
     assert_eq!(inp.actuators[0].length_mm, 80.0);
-    let data: Vec<(f64, f64)> = [0.55, 0.6, 0.65]
-        .iter()
-        .map(|&i| {
-            let mut x = inp.clone();
-            x.current_a = i;
-            (i, crate::model::predict(&x).t_osc_leftover_s.unwrap())
-        })
-        .collect();
-    let f = fit(&inp, &pts(&data)).unwrap();
+    let f = fit(&inp, &model_points(&inp, &[0.55, 0.6, 0.65], &[], false)).unwrap();
     assert!((f.c_th / 2.99e-2 - 1.0).abs() < 1e-4, "{}", f.c_th);
     assert!((f.lambda / 2.31e-2 - 1.0).abs() < 1e-4, "{}", f.lambda);
     let c = f.comparison.clone().unwrap();
@@ -345,22 +333,14 @@ fn constants_fitted_on_a_longer_actuator_are_given_at_the_reference_length() {
     assert!(c.f_statistic.is_none() && c.p_value.is_none());
     assert!(c.cooling_ratio_uncertainty.is_none());
     // The fitted constants, put back at 80 mm, predict the fitted curve.
-    for i in [0.55, 0.6, 0.65] {
-        let mut x = apply(&inp, &f);
-        x.current_a = i;
-        let t = crate::model::predict(&x).t_osc_leftover_s.unwrap();
-        assert!((t - curve(&inp, &f, i).unwrap()).abs() < 1e-9, "{i} A");
-    }
+    assert_apply_predicts_the_curve(&inp, &f);
 }
 
 #[test]
 fn periods_shorter_than_the_snaps_fit_no_constants() {
     // With 1 s snaps a period holds 2 s of snapping; measured periods of
     // 1.5 s leave no heating time to fit.
-    let sets = vec!["model.snap_duration_s=1".to_string()];
-    let inp = build(&load(&Source::reference(), &sets).unwrap())
-        .unwrap()
-        .inputs;
+    let inp = inputs_with(&["model.snap_duration_s=1"]);
     let e = fit(&inp, &pts(&[(0.60, 1.5), (0.63, 1.4)])).unwrap_err();
     assert!(e.to_string().contains("no positive C_th and λ"), "{e}");
     assert!(e.to_string().contains("2.000 s of snaps"), "{e}");
@@ -371,24 +351,8 @@ fn the_uncertainties_are_the_least_squares_covariance_of_the_curve() {
     // Noisy data on an 80 mm actuator: s² (JᵀJ)⁻¹ with J the derivatives of
     // the fitted curve in C_th and λ (taken here through `curve`, at the
     // reference length the constants are reported at) and s² = RSS/(n−2).
-    let sets = vec!["actuator.length_mm=80".to_string()];
-    let inp = build(&load(&Source::reference(), &sets).unwrap())
-        .unwrap()
-        .inputs;
-    let noise = [0.01, -0.012, 0.008, -0.005, 0.011];
-    let data: Vec<(f64, f64)> = [0.55, 0.58, 0.6, 0.62, 0.65]
-        .iter()
-        .zip(noise)
-        .map(|(&i, e)| {
-            let mut x = inp.clone();
-            x.current_a = i;
-            (
-                i,
-                crate::model::predict(&x).t_osc_leftover_s.unwrap() * (1.0 + e),
-            )
-        })
-        .collect();
-    let data = pts(&data);
+    let inp = inputs_with(&["actuator.length_mm=80"]);
+    let data = model_points(&inp, &[0.55, 0.58, 0.6, 0.62, 0.65], &NOISE[..5], false);
     let f = fit(&inp, &data).unwrap();
     let at = |c: f64, l: f64, i: f64| {
         let mut g = f.clone();
