@@ -54,17 +54,22 @@ pub fn gate(
     }
 }
 
-fn seg_intersect(a: Point, b: Point, c: Point, d: Point) -> Option<Point> {
+/// Where the lines through a-b and c-d meet, as the parameters (t, u)
+/// along each (0 at a or c, 1 at b or d); `None` when they are parallel.
+fn seg_params(a: Point, b: Point, c: Point, d: Point) -> Option<(f64, f64)> {
     let r = b - a;
     let s = d - c;
     let den = r.cross(s);
     if den.abs() < 1e-12 {
         return None;
     }
-    let t = (c - a).cross(s) / den;
-    let u = (c - a).cross(r) / den;
+    Some(((c - a).cross(s) / den, (c - a).cross(r) / den))
+}
+
+fn seg_intersect(a: Point, b: Point, c: Point, d: Point) -> Option<Point> {
+    let (t, u) = seg_params(a, b, c, d)?;
     let eps = 1e-9;
-    (t > eps && t < 1.0 - eps && u > eps && u < 1.0 - eps).then(|| a + r * t)
+    (t > eps && t < 1.0 - eps && u > eps && u < 1.0 - eps).then(|| a + (b - a) * t)
 }
 
 /// Whether the segment a-b runs through the inside of `hole` (its points
@@ -72,24 +77,17 @@ fn seg_intersect(a: Point, b: Point, c: Point, d: Point) -> Option<Point> {
 /// a vertex too, which a strict crossing test misses), and the middle of a
 /// piece between two of them, or between an end and one, is inside.
 fn runs_through(a: Point, b: Point, pts: &[Point], hole: &Contour) -> bool {
-    let r = b - a;
     let mut ts = vec![0.0, 1.0];
     for k in 0..pts.len() {
-        let (c, d) = (pts[k], pts[(k + 1) % pts.len()]);
-        let s = d - c;
-        let den = r.cross(s);
-        if den.abs() < 1e-12 {
-            continue;
-        }
-        let t = (c - a).cross(s) / den;
-        let u = (c - a).cross(r) / den;
-        if (0.0..=1.0).contains(&t) && (-1e-9..=1.0 + 1e-9).contains(&u) {
-            ts.push(t);
+        if let Some((t, u)) = seg_params(a, b, pts[k], pts[(k + 1) % pts.len()]) {
+            if (0.0..=1.0).contains(&t) && (-1e-9..=1.0 + 1e-9).contains(&u) {
+                ts.push(t);
+            }
         }
     }
     ts.sort_by(f64::total_cmp);
     ts.windows(2)
-        .any(|w| w[1] - w[0] > 1e-9 && hole.contains(a + r * (0.5 * (w[0] + w[1]))))
+        .any(|w| w[1] - w[0] > 1e-9 && hole.contains(a.lerp(b, 0.5 * (w[0] + w[1]))))
 }
 
 fn self_intersection(c: &Contour) -> Option<Point> {
