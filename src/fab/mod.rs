@@ -494,16 +494,14 @@ fn sheet_items(sheet: &Sheet, profile: &Profile) -> Result<SheetItems, FabError>
         if !edges.iter().any(|e| e.2 == EdgeKind::Fold(i)) {
             continue;
         }
-        let mountain = fold.angle_deg < 0.0;
-        let layer = if mountain {
-            Layer::FoldMountain
-        } else {
-            Layer::FoldValley
-        };
-        match profile.style(fold.angle_deg) {
+        // One rule for the layer, shared with every exporter.
+        let layer = fold.layer();
+        let mountain = layer == Layer::FoldMountain;
+        let style = profile.style(fold.angle_deg);
+        match style {
             FoldStyle::Line | FoldStyle::Score => items.push(Item {
                 layer,
-                op: if profile.style(fold.angle_deg) == FoldStyle::Score {
+                op: if style == FoldStyle::Score {
                     Op::Score
                 } else {
                     Op::Info

@@ -461,3 +461,121 @@ fn a_laser_set_to_score_its_valleys_times_them_at_its_scoring_speed() {
         s.job_time_s
     );
 }
+
+/// A face of part `p` with a straight-edged outline through `pts`.
+fn face_through(name: &str, pts: &[(f64, f64)]) -> crate::sheet::Face {
+    crate::sheet::Face {
+        part: "p".into(),
+        name: name.into(),
+        outline: Contour::polygon(
+            &pts.iter()
+                .map(|&(x, y)| Point::new(x, y))
+                .collect::<Vec<_>>(),
+        ),
+        role: None,
+    }
+}
+
+fn sheet_of(faces: Vec<crate::sheet::Face>) -> Sheet {
+    Sheet {
+        design: "t".into(),
+        faces,
+        ..Sheet::default()
+    }
+}
+
+#[test]
+fn an_opening_is_cut_whole_while_the_outline_around_it_is_tabbed() {
+    // Four 10 mm wide faces joined flat around a 10 × 10 mm opening: a
+    // 30 × 30 mm outline and the opening. Tabs hold the outline to the
+    // stock; the opening's square falls out, so it is cut whole.
+    let s = sheet_of(vec![
+        face_through(
+            "bottom",
+            &[
+                (0., 0.),
+                (30., 0.),
+                (30., 10.),
+                (20., 10.),
+                (10., 10.),
+                (0., 10.),
+            ],
+        ),
+        face_through("left", &[(0., 10.), (10., 10.), (10., 20.), (0., 20.)]),
+        face_through("right", &[(20., 10.), (30., 10.), (30., 20.), (20., 20.)]),
+        face_through(
+            "top",
+            &[
+                (0., 20.),
+                (10., 20.),
+                (20., 20.),
+                (30., 20.),
+                (30., 30.),
+                (0., 30.),
+            ],
+        ),
+    ]);
+    let tabbed = Profile {
+        tabs: 2,
+        tab_mm: 0.5,
+        ..Profile::default()
+    };
+    let p = plan(&s, &tabbed).unwrap();
+    let lengths = |what: What| -> Vec<(bool, f64)> {
+        p.items
+            .iter()
+            .filter(|it| it.what == what)
+            .map(|it| (it.path.closed, (it.path.length_mm() * 1e6).round() / 1e6))
+            .collect()
+    };
+    assert_eq!(lengths(What::Opening), vec![(true, 40.0)]);
+    // The outline: 120 mm less two 0.5 mm tabs, in two open pieces.
+    let outline = lengths(What::Outline);
+    assert_eq!(outline.len(), 2);
+    assert!(outline.iter().all(|&(closed, _)| !closed));
+    assert!((outline.iter().map(|o| o.1).sum::<f64>() - 119.0).abs() < 1e-6);
+    assert_eq!(p.stats.precedence_violations, 0);
+}
+
+#[test]
+fn folds_are_made_only_where_two_faces_meet_and_a_flat_crease_is_a_valley() {
+    // Two 10 × 10 mm faces side by side, a 0° crease on the edge they
+    // share, and a fold declared on the left face's outer edge, where no
+    // face meets it: that one is a cut edge, never scored or perforated.
+    let mut s = sheet_of(vec![
+        face_through("a", &[(0., 0.), (10., 0.), (10., 10.), (0., 10.)]),
+        face_through("b", &[(10., 0.), (20., 0.), (20., 10.), (10., 10.)]),
+    ]);
+    for (x, faces) in [(10.0, [0, 1]), (0.0, [0, 0])] {
+        s.folds.push(crate::sheet::Fold {
+            a: Point::new(x, 0.0),
+            b: Point::new(x, 10.0),
+            angle_deg: 0.0,
+            faces,
+            part: "p".into(),
+        });
+    }
+    let folds = |profile: &str| -> Vec<(Layer, Op, f64)> {
+        plan(&s, &Profile::built_in(profile).unwrap())
+            .unwrap()
+            .items
+            .iter()
+            .filter(|it| it.fold_deg.is_some())
+            .map(|it| (it.layer, it.op, (it.path.length_mm() * 1e6).round() / 1e6))
+            .collect()
+    };
+    // Drawn whole on a plain sheet; the blade scores valleys; the laser
+    // perforates a valley with even dashes (a mountain alternates long and
+    // short).
+    assert_eq!(folds("plain"), vec![(Layer::FoldValley, Op::Info, 10.0)]);
+    assert_eq!(folds("blade"), vec![(Layer::FoldValley, Op::Score, 10.0)]);
+    let laser = folds("laser");
+    let prof = Profile::built_in("laser").unwrap();
+    assert!(!laser.is_empty());
+    assert!(
+        laser.iter().all(|&(l, op, len)| l == Layer::FoldValley
+            && op == Op::Cut
+            && (len - prof.perforation_cut_mm).abs() < 1e-6),
+        "{laser:?}"
+    );
+}
