@@ -192,7 +192,7 @@ pub fn evaluate(inp: &Inputs) -> Verdict {
         n_n: inp.halves[k].n_n,
     };
     let s = inp.snap_duration_s;
-    match thermal::steady_halves_s(&half(0), &half(1), s) {
+    match thermal::steady_halves_after_s(&half(0), &half(1), s, p1) {
         Some((t1, t2)) => {
             v.steady_halves_s = Some([t1, t2]);
             // Released actuator o at the snap of half k: it snapped, the

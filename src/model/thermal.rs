@@ -242,13 +242,19 @@ pub fn steady_halves_s(a: &Half, b: &Half, snap_s: f64) -> Option<(f64, f64)> {
         h.actuator
             .heat_time_s(&h.law, 0.0, h.actuator.theta_for_c(h.n_n))
     };
-    let t_max = from_ambient(a)?;
     from_ambient(b)?;
-    let g = |h: &Half, other_s: f64| {
-        h.actuator
-            .pull_from_warm_s(&h.law, h.n_n, other_s + 2.0 * snap_s)
-    };
-    let round = |t: f64| -> Option<f64> { g(a, g(b, t)?) };
+    steady_halves_after_s(a, b, snap_s, from_ambient(a)?)
+}
+
+/// [`steady_halves_s`] when both pulls from ambient are known to exist and
+/// `a`'s is `t_max` s (the verdict has them already: a sweep saves two
+/// logarithms a point).
+#[must_use]
+pub fn steady_halves_after_s(a: &Half, b: &Half, snap_s: f64, t_max: f64) -> Option<(f64, f64)> {
+    let (wa, wb) = (WarmPull::of(a), WarmPull::of(b));
+    // This half's pull time after the other half's `other_s`.
+    let g = |w: &WarmPull, other_s: f64| w.time_s(other_s + 2.0 * snap_s);
+    let round = |t: f64| -> Option<f64> { g(&wa, g(&wb, t)?) };
     let h = |t: f64| round(t).map_or(f64::NAN, |r| r - t);
     let lo = t_max * 1e-9;
     let h_lo = h(lo);
@@ -258,11 +264,78 @@ pub fn steady_halves_s(a: &Half, b: &Half, snap_s: f64) -> Option<(f64, f64)> {
     let h_hi = h(t_max);
     if h_hi >= 0.0 {
         // Fully cooled: each pull is a pull from ambient.
-        return Some((t_max, g(b, t_max)?));
+        return Some((t_max, g(&wb, t_max)?));
     }
     let ta = root_known(lo, h_lo, t_max, h_hi, h)?;
-    let tb = g(b, ta)?;
+    let tb = g(&wb, ta)?;
     (ta > 1e-9 && tb > 1e-9).then_some((ta, tb))
+}
+
+/// [`ActuatorConstants::pull_from_warm_s`] of one half with what does not
+/// depend on the cooling time worked out once: the steady search calls it
+/// some twenty times a point, a million points a sweep. Each time is the
+/// same operations in the same order as `pull_from_warm_s`, so the same
+/// number to the bit (tested).
+enum WarmPull<'a> {
+    /// A linear law whose steady rise is not the threshold's: the pull
+    /// from `from` is `k ln((inf − from) / (inf − th))`; `reaches` is
+    /// whether the steady rise `inf` is above the threshold `th`.
+    Linear {
+        tau_cool_s: f64,
+        th: f64,
+        inf: f64,
+        k: f64,
+        d_to: f64,
+        reaches: bool,
+    },
+    /// Anything else: the general path.
+    General(&'a Half<'a>),
+}
+
+impl<'a> WarmPull<'a> {
+    fn of(h: &'a Half<'a>) -> WarmPull<'a> {
+        let a = h.actuator;
+        let th = a.theta_for_c(h.n_n);
+        if let PowerLaw::Linear { p0_w, p1_w_per_c } = h.law {
+            let le = a.lambda_w_per_c - p1_w_per_c;
+            if th > 0.0 && le.abs() > 1e-12 * a.lambda_w_per_c {
+                let inf = p0_w / le;
+                return WarmPull::Linear {
+                    tau_cool_s: a.tau_cool_s,
+                    th,
+                    inf,
+                    k: a.c_th_ws_per_c / le,
+                    d_to: inf - th,
+                    reaches: !(le > 0.0 && th >= inf),
+                };
+            }
+        }
+        WarmPull::General(h)
+    }
+
+    fn time_s(&self, cooled_s: f64) -> Option<f64> {
+        match *self {
+            WarmPull::Linear {
+                tau_cool_s,
+                th,
+                inf,
+                k,
+                d_to,
+                reaches,
+            } => {
+                let from = th * (-cooled_s / tau_cool_s).exp();
+                if from >= th {
+                    return Some(0.0);
+                }
+                if !reaches {
+                    return None;
+                }
+                let t = k * ((inf - from) / d_to).ln();
+                (t.is_finite() && t >= 0.0).then_some(t)
+            }
+            WarmPull::General(h) => h.actuator.pull_from_warm_s(&h.law, h.n_n, cooled_s),
+        }
+    }
 }
 
 /// Symmetric closed form: solves `(1 − u^(1+r)) / (1 − u) = 1/x` for
@@ -661,5 +734,55 @@ mod tests {
         let deep = simpson(&root_x, 0.0, 1.0, 0.0, 10);
         assert!((deep - 2.0 / 3.0).abs() < 1e-6, "{deep}");
         assert_eq!(calls.get(), 4097);
+    }
+
+    #[test]
+    fn the_prepared_warm_pull_is_the_warm_pull_to_the_bit() {
+        // The steady search's prepared pull against pull_from_warm_s over
+        // currents below and above the threshold, a heating rate that
+        // grows with temperature (α > 0, up to runaway), α giving no net
+        // loss at all, a zero and a negative force, and cooling times
+        // from none to long enough that nothing is left.
+        let base = reference();
+        let mut checked = 0;
+        for alpha in [0.0, 2e-3, 5e-3] {
+            for i in [0.3, 0.56, 0.6, 0.63, 1.2, 3.0] {
+                for n in [-0.1, 0.0, 0.3, 0.7644, 2.0] {
+                    let mut a = base;
+                    a.alpha_per_c = alpha;
+                    let law = a.current_law(i);
+                    let half = Half {
+                        actuator: &a,
+                        law,
+                        n_n: n,
+                    };
+                    let w = WarmPull::of(&half);
+                    for cooled in [0.0, 1e-17, 1e-3, 0.5, 1.3, 4.0, 60.0, 1e4] {
+                        assert_eq!(
+                            w.time_s(cooled).map(f64::to_bits),
+                            a.pull_from_warm_s(&law, n, cooled).map(f64::to_bits),
+                            "α {alpha} I {i} N {n} cooled {cooled}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert_eq!(checked, 3 * 6 * 5 * 8);
+        // No net loss (λ = α P0): the general path, here too.
+        let mut a = base;
+        let i = 0.6;
+        a.alpha_per_c = a.lambda_w_per_c / (i * i * a.r_ohm);
+        let law = a.current_law(i);
+        let half = Half {
+            actuator: &a,
+            law,
+            n_n: 0.7644,
+        };
+        assert!(matches!(WarmPull::of(&half), WarmPull::General(_)));
+        assert_eq!(
+            WarmPull::of(&half).time_s(1.0),
+            a.pull_from_warm_s(&law, 0.7644, 1.0)
+        );
     }
 }
