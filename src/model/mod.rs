@@ -387,19 +387,37 @@ impl Prediction {
     pub fn works(&self) -> bool {
         self.oscillates || self.delay_s.is_some()
     }
+
+    /// The verdict and the periods a sweep row holds.
+    #[must_use]
+    pub fn outcome(&self) -> Outcome {
+        Outcome {
+            t_osc_s: self.t_osc_s,
+            oscillates: self.oscillates,
+            i_min_a: self.i_min_a,
+            limit: self.limit,
+            t_osc_eq2_s: self.t_osc_eq2_s,
+            t_osc_leftover_s: self.t_osc_leftover_s,
+            stall_margin_n: self.stall.as_ref().map(|s| s.margin_n),
+        }
+    }
 }
 
-/// Evaluates the model with every message and the stall current.
-#[must_use]
-pub fn predict(inp: &Inputs) -> Prediction {
-    predict_with(inp, true)
+/// The verdict and the periods of one design: what [`predict_with`] and
+/// [`outcome`] both build on, so a sweep row and a prediction agree.
+struct Core {
+    v: limits::Verdict,
+    two: bool,
+    i_min: Option<f64>,
+    eq2: Option<f64>,
+    leftover: Option<f64>,
+    halves_used: Option<[f64; 2]>,
+    runs: bool,
+    oscillates: bool,
+    t_osc: Option<f64>,
 }
 
-/// Evaluates the model; `full = false` skips the current-window search and
-/// the words (for sweeps over millions of points): `limit` still says what
-/// stops oscillation.
-pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
-    let i = inp.current_a;
+fn core(inp: &Inputs) -> Core {
     let two = inp.switches == 2;
     let used = if two { 2 } else { 1 };
     let v = limits::evaluate(inp);
@@ -427,6 +445,79 @@ pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     } else {
         None
     };
+    Core {
+        v,
+        two,
+        i_min,
+        eq2,
+        leftover,
+        halves_used,
+        runs,
+        oscillates,
+        t_osc,
+    }
+}
+
+/// What a sweep row holds: the verdict and the periods of
+/// [`predict_with`], without the words, the current window, T_cool or the
+/// power (a sweep of millions of points needs only these).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Outcome {
+    /// Predicted period, s ([`Prediction::t_osc_s`]).
+    pub t_osc_s: Option<f64>,
+    /// Whether it oscillates.
+    pub oscillates: bool,
+    /// Threshold current, A.
+    pub i_min_a: Option<f64>,
+    /// What stops it; `None` if it runs.
+    pub limit: Option<Reason>,
+    /// Eq. 2 period, s (two switches).
+    pub t_osc_eq2_s: Option<f64>,
+    /// Steady period with leftover heat, s.
+    pub t_osc_leftover_s: Option<f64>,
+    /// Reset margin ([`Stall::margin_n`]), N.
+    pub stall_margin_n: Option<f64>,
+}
+
+/// The [`Outcome`] of the inputs: the same numbers as
+/// `predict_with(inp, false).outcome()`, for less work.
+#[must_use]
+pub fn outcome(inp: &Inputs) -> Outcome {
+    let c = core(inp);
+    Outcome {
+        t_osc_s: c.t_osc,
+        oscillates: c.oscillates,
+        i_min_a: c.i_min,
+        limit: c.v.reason,
+        t_osc_eq2_s: if c.two { c.eq2 } else { None },
+        t_osc_leftover_s: c.leftover,
+        stall_margin_n: c.v.leftover_force_n.and(c.v.reset_margin_n),
+    }
+}
+
+/// Evaluates the model with every message and the stall current.
+#[must_use]
+pub fn predict(inp: &Inputs) -> Prediction {
+    predict_with(inp, true)
+}
+
+/// Evaluates the model; `full = false` skips the current-window search and
+/// the words (for sweeps over millions of points): `limit` still says what
+/// stops oscillation.
+pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
+    let i = inp.current_a;
+    let Core {
+        v,
+        two,
+        i_min,
+        eq2,
+        leftover,
+        halves_used,
+        runs,
+        oscillates,
+        t_osc,
+    } = core(inp);
+    let used = if two { 2 } else { 1 };
     let delay = if runs && !two { eq2 } else { None };
     let half_periods = if oscillates { halves_used } else { None };
     let t_cool = (0..used)
@@ -597,5 +688,37 @@ mod tests {
         assert_eq!(b.inputs.actuators[0].lambda_w_per_c, lambda);
         let t = b.prediction.t_osc_eq2_s.unwrap();
         assert!((t - 1.21).abs() < 1e-6, "{t}");
+    }
+
+    #[test]
+    fn a_sweep_row_says_what_the_prediction_says() {
+        // The sweep's shorter path gives the same numbers to the bit as the
+        // full prediction, for every template, both heat models and
+        // currents below the threshold, in the window and past the stall.
+        let mut verdicts = std::collections::BTreeSet::new();
+        for (name, _) in crate::input::include::BUILT_IN {
+            for heat in ["eq2", "leftover"] {
+                let sets = [format!("model.heat={heat}")];
+                let src = Source::built_in(name).unwrap();
+                let mut inp = crate::build::build(&load(&src, &sets).unwrap())
+                    .unwrap()
+                    .inputs;
+                for k in 0..=60 {
+                    inp.current_a = 0.3 + 0.02 * f64::from(k);
+                    let full = super::predict(&inp);
+                    assert_eq!(
+                        super::outcome(&inp),
+                        full.outcome(),
+                        "{name} {heat} {}",
+                        inp.current_a
+                    );
+                    verdicts.insert(full.limit.map_or("runs", super::Reason::code));
+                }
+            }
+        }
+        assert_eq!(
+            verdicts.into_iter().collect::<Vec<_>>(),
+            vec!["below-threshold", "runs", "stall"]
+        );
     }
 }

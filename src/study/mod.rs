@@ -553,7 +553,7 @@ pub fn sweep_chunks(
             let v = vary[0].value(n);
             check_value(&vary[0].key, v)?;
             inp.current_a = v;
-            return Ok(row(vec![v], &model::predict_with(inp, false)));
+            return Ok(row(vec![v], model::outcome(inp)));
         }
         let mut rest = n;
         let mut values = Vec::with_capacity(vary.len());
@@ -567,7 +567,7 @@ pub fn sweep_chunks(
         values.reverse();
         pairs.reverse();
         let p = study.evaluate(&pairs, false)?;
-        Ok(row(values, &p))
+        Ok(row(values, p.outcome()))
     };
     let mut done = 0;
     while done < total {
@@ -585,7 +585,7 @@ pub fn sweep_chunks(
     Ok(())
 }
 
-fn row(values: Vec<f64>, p: &Prediction) -> Row {
+fn row(values: Vec<f64>, p: model::Outcome) -> Row {
     Row {
         values,
         t_osc_s: p.t_osc_s,
@@ -594,6 +594,6 @@ fn row(values: Vec<f64>, p: &Prediction) -> Row {
         limit: p.limit.map(crate::model::Reason::code),
         t_osc_eq2_s: p.t_osc_eq2_s,
         t_osc_leftover_s: p.t_osc_leftover_s,
-        stall_margin_n: p.stall.as_ref().map(|s| s.margin_n),
+        stall_margin_n: p.stall_margin_n,
     }
 }
