@@ -1,6 +1,6 @@
 //! Sweep tables as CSV: one line per point, whole or streamed.
 
-use super::number::{num, opt};
+use super::number::num;
 use crate::study::{Row, Vary};
 use std::fmt::Write as _;
 use std::io::Write;
@@ -16,21 +16,55 @@ pub(super) fn csv_header(vary: &[Vary]) -> String {
     s
 }
 
+/// The last number written in each column, as text: a sweep repeats many
+/// (the threshold at every point of a current sweep, the reset margin
+/// past the stall), and copying the text is cheaper than formatting the
+/// number again. Keyed by the bits, so the bytes are the same either way.
+#[derive(Default)]
+pub(super) struct Repeats {
+    last: Vec<(u64, String)>,
+}
+
+impl Repeats {
+    fn num(&mut self, s: &mut String, col: usize, v: f64) {
+        if self.last.len() <= col {
+            self.last.resize_with(col + 1, || (0, String::new()));
+        }
+        let (bits, text) = &mut self.last[col];
+        if *bits == v.to_bits() && !text.is_empty() {
+            s.push_str(text);
+            return;
+        }
+        let start = s.len();
+        num(s, v);
+        *bits = v.to_bits();
+        text.clear();
+        text.push_str(&s[start..]);
+    }
+
+    fn opt(&mut self, s: &mut String, col: usize, v: Option<f64>) {
+        if let Some(x) = v {
+            self.num(s, col, x);
+        }
+    }
+}
+
 /// Appends one sweep row as a CSV line.
-pub(super) fn csv_row(s: &mut String, r: &Row) {
-    for v in &r.values {
-        num(s, *v);
+pub(super) fn csv_row(s: &mut String, r: &Row, rep: &mut Repeats) {
+    let n = r.values.len();
+    for (col, v) in r.values.iter().enumerate() {
+        rep.num(s, col, *v);
         s.push(',');
     }
-    opt(s, r.t_osc_s);
+    rep.opt(s, n, r.t_osc_s);
     let _ = write!(s, ",{},", r.oscillates);
-    opt(s, r.i_min_a);
+    rep.opt(s, n + 1, r.i_min_a);
     let _ = write!(s, ",{},", r.limit.unwrap_or(""));
-    opt(s, r.t_osc_eq2_s);
+    rep.opt(s, n + 2, r.t_osc_eq2_s);
     s.push(',');
-    opt(s, r.t_osc_leftover_s);
+    rep.opt(s, n + 3, r.t_osc_leftover_s);
     s.push(',');
-    opt(s, r.stall_margin_n);
+    rep.opt(s, n + 4, r.stall_margin_n);
     s.push('\n');
 }
 
@@ -40,8 +74,9 @@ pub(super) fn csv_row(s: &mut String, r: &Row) {
 pub fn csv(vary: &[Vary], rows: &[Row]) -> String {
     let mut s = csv_header(vary);
     s.reserve(rows.len() * 80);
+    let mut rep = Repeats::default();
     for r in rows {
-        csv_row(&mut s, r);
+        csv_row(&mut s, r, &mut rep);
     }
     s
 }
@@ -69,8 +104,9 @@ impl<W: Write> CsvStream<W> {
             .par_chunks(FORMAT_BLOCK)
             .map(|c| {
                 let mut s = String::with_capacity(c.len() * 90);
+                let mut rep = Repeats::default();
                 for r in c {
-                    csv_row(&mut s, r);
+                    csv_row(&mut s, r, &mut rep);
                 }
                 s
             })

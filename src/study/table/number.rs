@@ -2,12 +2,6 @@
 
 use std::fmt::Write as _;
 
-pub(super) fn opt(s: &mut String, v: Option<f64>) {
-    if let Some(x) = v {
-        num(s, x);
-    }
-}
-
 /// Whether no two shortest decimal forms of `v` are equally close to it
 /// (then every correct shortest formatter writes the same digits). A tie
 /// needs the exact decimal expansion to be at most 18 digits long: an

@@ -82,3 +82,39 @@ fn streamed_tables_are_the_same_bytes_as_the_whole_ones() {
     // Only the three files are left.
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 3);
 }
+
+#[test]
+fn every_csv_line_reads_as_the_standard_formatter_writes_it() {
+    // A current sweep from below the threshold past the stall repeats the
+    // threshold on every line and the reset margin on many: each line is
+    // still the row written field by field with `{}`.
+    let st = Study::new(Source::reference(), Vec::new(), Vec::new()).unwrap();
+    let vary = vec![Vary::parse("supply.current_a=0.4:1.6:0.001").unwrap()];
+    let rows = sweep(&st, &vary, &|_| {}).unwrap();
+    let o = |v: Option<f64>| v.map(|x| format!("{x}")).unwrap_or_default();
+    let mut want = String::from(
+        "supply.current_a,t_osc_s,oscillates,i_min_a,limit,t_osc_eq2_s,t_osc_leftover_s,stall_margin_n\n",
+    );
+    for r in &rows {
+        want.push_str(&format!(
+            "{},{},{},{},{},{},{},{}\n",
+            r.values[0],
+            o(r.t_osc_s),
+            r.oscillates,
+            o(r.i_min_a),
+            r.limit.unwrap_or(""),
+            o(r.t_osc_eq2_s),
+            o(r.t_osc_leftover_s),
+            o(r.stall_margin_n)
+        ));
+    }
+    let limits: std::collections::BTreeSet<&str> =
+        rows.iter().map(|r| r.limit.unwrap_or("runs")).collect();
+    assert_eq!(limits.len(), 3, "{limits:?}");
+    assert_eq!(csv(&vary, &rows), want);
+    let mut streamed = Vec::new();
+    let mut c = CsvStream::new(&mut streamed, &vary).unwrap();
+    c.rows(&rows).unwrap();
+    c.finish().unwrap();
+    assert_eq!(String::from_utf8(streamed).unwrap(), want);
+}
