@@ -108,6 +108,21 @@ fn noise_free_model_data_recovers_the_constants() {
 }
 
 #[test]
+fn the_snaps_are_taken_off_each_period_before_the_constants_are_fitted() {
+    // Eq. 2 data with 0.1 s snaps (0.2 s of each period): the fit gives
+    // back the paper's constants, and its curve the periods.
+    let inp = inputs_with(&["model.heat=eq2", "model.snap_duration_s=0.1"]);
+    let data = model_points(&inp, &SIX_A, &[], true);
+    let f = fit(&inp, &data).unwrap();
+    assert!((f.c_th / 2.99e-2 - 1.0).abs() < 1e-6, "{}", f.c_th);
+    assert!((f.lambda / 2.31e-2 - 1.0).abs() < 1e-6, "{}", f.lambda);
+    for p in &data {
+        let t = curve(&inp, &f, p.current_a).unwrap();
+        assert!((t - p.period_s).abs() < 1e-6, "{} A: {t}", p.current_a);
+    }
+}
+
+#[test]
 fn eq2_data_prefer_eq2_or_a_fast_cooling() {
     // Noisy Eq. 2 data: a fitted r comes out large (fast cooling).
     let inp = inputs();
