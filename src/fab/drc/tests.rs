@@ -720,6 +720,20 @@ fn a_narrow_feature_is_laid_to_the_part_it_is_on() {
         .collect();
     assert_eq!(found.len(), 1, "{found:?}");
     assert_eq!(found[0].part, "flap");
+    // The narrow point is at (22, 4.75), 2 mm along the strip's edge
+    // from its corner. A square of the frame's, 0.75 mm above the strip,
+    // has a corner 1.6 mm from the point: the point is on the strip's
+    // edge, so the finding is still the flap's.
+    let mut tab = face("c", Contour::rect(21.0, 6.0, 10.0, 10.0));
+    tab.part = "frame".into();
+    s.faces.push(tab);
+    let found: Vec<Finding> = check(&s, &Profile::built_in("blade").unwrap(), None)
+        .into_iter()
+        .filter(|f| f.rule == Rule::NarrowFeature)
+        .collect();
+    assert_eq!(found.len(), 1, "{found:?}");
+    assert_eq!(found[0].at_mm, (22.0, 4.75));
+    assert_eq!(found[0].part, "flap", "{found:?}");
 }
 
 #[test]
