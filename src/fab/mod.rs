@@ -371,13 +371,19 @@ pub fn plan_many(sheets: &[&Sheet], profile: &Profile) -> Result<Plan, FabError>
     let ordered = order::order(items, &tabs, start, profile.marks_first);
     let items = ordered.items;
     let travel = ordered.travel_mm;
+    // Every field named: the lengths, counts and time are summed below.
     let mut stats = JobStats {
         profile: profile.name.clone(),
+        cut_length_mm: 0.0,
+        score_length_mm: 0.0,
+        engrave_length_mm: 0.0,
         travel_length_mm: travel,
         travel_greedy_mm: ordered.greedy_mm,
         travel_lower_bound_mm: ordered.lower_bound_mm,
         precedence_violations: ordered.precedence_violations,
-        ..JobStats::default()
+        pierces: 0,
+        closed_contours: 0,
+        job_time_s: 0.0,
     };
     let mut time = travel / profile.travel_mm_per_s;
     for it in &items {
