@@ -511,6 +511,67 @@ fn every_profile_and_format_reads_back() {
     }
 }
 
+/// Stroke colour and width of each layer group of an SVG, in file order.
+fn layer_strokes(svg: &str) -> Vec<(String, String, String)> {
+    let attr = |tag: &str, name: &str| -> String {
+        let key = format!(" {name}=\"");
+        tag.split(&key)
+            .nth(1)
+            .and_then(|rest| rest.split('"').next())
+            .unwrap_or("")
+            .to_string()
+    };
+    svg.split("<g ")
+        .skip(1)
+        .map(|g| g.split('>').next().unwrap_or(""))
+        .filter(|tag| tag.contains("inkscape:groupmode=\"layer\""))
+        .map(|tag| {
+            (
+                attr(tag, "id"),
+                attr(tag, "stroke"),
+                attr(tag, "stroke-width"),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn each_profile_draws_its_layers_in_its_colours_and_stroke() {
+    // What a cutter's or a simulator's import keys on: Origami Simulator
+    // reads mountain red, valley blue, outer cut black and inner cut
+    // green; the print profile draws 0.2 mm lines, engraving grey and
+    // notes black; plain keeps the layer colours at a hairline.
+    let b = common::reference(&[]);
+    let strokes = |p: &str| {
+        let opts = Options {
+            profile: Profile::built_in(p).unwrap(),
+            ..Options::default()
+        };
+        let files = export::render_all(&b, &opts).unwrap();
+        let (_, svg) = files.iter().find(|(n, _)| n.ends_with(".svg")).unwrap();
+        layer_strokes(&String::from_utf8(svg.clone()).unwrap())
+    };
+    let of = |v: &[(String, String, String)], layer: &str| -> (String, String) {
+        let (_, c, w) = v.iter().find(|(id, _, _)| id == layer).unwrap();
+        (c.clone(), w.clone())
+    };
+    let pair = |c: &str, w: &str| (c.to_string(), w.to_string());
+    let sim = strokes("origami-sim");
+    assert_eq!(of(&sim, "FOLD_MOUNTAIN"), pair("#FF0000", "0.025"));
+    assert_eq!(of(&sim, "FOLD_VALLEY"), pair("#0000FF", "0.025"));
+    assert_eq!(of(&sim, "CUT_OUTER"), pair("#000000", "0.025"));
+    assert_eq!(of(&sim, "CUT_INNER"), pair("#00FF00", "0.025"));
+    let print = strokes("print");
+    assert!(print.iter().all(|(_, _, w)| w == "0.2"), "{print:?}");
+    assert_eq!(of(&print, "ENGRAVE"), pair("#808080", "0.2"));
+    assert_eq!(of(&print, "ANNOTATE"), pair("#000000", "0.2"));
+    assert_eq!(of(&print, "CUT_OUTER"), pair("#FF0000", "0.2"));
+    let plain = strokes("plain");
+    assert_eq!(of(&plain, "CUT_OUTER"), pair("#FF0000", "0.025"));
+    assert_eq!(of(&plain, "CUT_INNER"), pair("#FF00FF", "0.025"));
+    assert_eq!(of(&plain, "ENGRAVE"), pair("#000000", "0.025"));
+}
+
 #[test]
 fn twenty_oscillators_on_300_mm_stock_do_not_overlap() {
     let b = common::reference(&[]);

@@ -579,3 +579,27 @@ fn folds_are_made_only_where_two_faces_meet_and_a_flat_crease_is_a_valley() {
         "{laser:?}"
     );
 }
+
+#[test]
+fn a_profile_takes_hatching_from_0_05_mm_and_up_to_16_tabs() {
+    let check = |hatch_mm: f64, tabs: u32| {
+        Profile {
+            hatch_mm,
+            tabs,
+            ..Profile::default()
+        }
+        .check()
+        .err()
+        .map(|e| format!("{}: {}", e.key, e.message))
+    };
+    assert_eq!(check(0.0, 0), None);
+    assert_eq!(check(0.05, 16), None);
+    assert_eq!(
+        check(0.049, 0).as_deref(),
+        Some("hatch_mm: expected 0 (off) or at least 0.05 mm")
+    );
+    assert_eq!(
+        check(0.0, 17).as_deref(),
+        Some("tabs: expected 0 to 16, found 17")
+    );
+}
