@@ -603,3 +603,27 @@ fn a_profile_takes_hatching_from_0_05_mm_and_up_to_16_tabs() {
         Some("tabs: expected 0 to 16, found 17")
     );
 }
+
+#[test]
+fn a_profile_colour_is_a_layer_name_and_a_hex_triplet() {
+    let check = |layer: &str, colour: &str| {
+        Profile {
+            colors: [(layer.to_string(), colour.to_string())].into(),
+            ..Profile::default()
+        }
+        .check()
+        .err()
+        .map(|e| format!("{}: {}", e.key, e.message))
+    };
+    assert_eq!(check("CUT_OUTER", "#00ff00"), None);
+    assert_eq!(
+        check("CUTS", "#000000").as_deref(),
+        Some("colors.CUTS: not a layer name")
+    );
+    for bad in ["#00ff0", "00ff000", "#00fg00", "#00ff000"] {
+        assert_eq!(
+            check("CUT_OUTER", bad),
+            Some(format!("colors.CUT_OUTER: expected #RRGGBB, found {bad:?}"))
+        );
+    }
+}

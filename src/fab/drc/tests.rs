@@ -768,3 +768,23 @@ fn pads_that_meet_over_too_little_copper_for_the_profile_are_reported() {
         short[0]
     );
 }
+
+#[test]
+fn a_round_hole_with_a_repeated_point_measures_its_diameter() {
+    // A 3 mm circle whose first point is given twice (a zero-length line
+    // between them) is still a 3 mm hole, and a 0.3 × 5 mm slot 0.3 mm.
+    let mut c = Contour::circle(Point::new(10.0, 10.0), 1.5);
+    let first = c.vertices[0].p;
+    c.vertices.insert(
+        0,
+        crate::geom::Vertex {
+            p: first,
+            bulge: 0.0,
+        },
+    );
+    let w = super::width::hole_width(&c);
+    assert!((w - 3.0).abs() < 1e-9, "{w}");
+    let slot = Contour::slot(Point::new(0.0, 0.0), Point::new(4.7, 0.0), 0.3);
+    let w = super::width::hole_width(&slot);
+    assert!((w - 0.3).abs() < 1e-9, "{w}");
+}

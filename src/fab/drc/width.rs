@@ -32,12 +32,14 @@ pub(super) fn narrowest_below(c: &Contour, limit_mm: f64) -> Option<(f64, Point)
 /// Minimum width of a hole (diameter of a circle, width of a slot), mm.
 pub(super) fn hole_width(c: &Contour) -> f64 {
     let segs: Vec<_> = c.segments().collect();
-    // Circles and slots: twice the smallest arc radius.
+    // Circles and slots: twice the smallest arc radius (the sampled
+    // search finds nothing across a hole shorter round than 3 widths + 1
+    // mm, such as a small circle, whatever points it repeats).
     let arc_min = segs
         .iter()
         .filter_map(|s| s.arc_center_radius().map(|(_, r)| 2.0 * r))
         .fold(f64::INFINITY, f64::min);
-    if arc_min.is_finite() && segs.iter().all(|s| !s.is_line() || s.length_mm() > 0.0) {
+    if arc_min.is_finite() {
         return arc_min.min(narrowest(c).map_or(f64::INFINITY, |n| n.0));
     }
     narrowest(c).map_or(0.0, |n| n.0)
