@@ -717,12 +717,13 @@ mod tests {
     fn the_quadrature_samples_only_what_its_tolerance_and_depth_need() {
         let calls = std::cell::Cell::new(0_usize);
         // A cubic is exact on the first panel: its ends, middle and the
-        // two quarter points.
+        // two quarter points (on [1, 3], where neither end is 0 nor the
+        // middle's value 1, so a wrong first estimate would split it).
         let cubic = |x: f64| {
             calls.set(calls.get() + 1);
             x * x * x
         };
-        assert!((simpson(&cubic, 0.0, 2.0, 1e-9, 40) - 4.0).abs() < 1e-12);
+        assert!((simpson(&cubic, 1.0, 3.0, 1e-9, 40) - 20.0).abs() < 1e-12);
         assert_eq!(calls.get(), 5);
         // With no tolerance, depth 10 halves every panel ten times: the
         // 4097 points of 4096 equal panels.
