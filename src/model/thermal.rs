@@ -277,16 +277,16 @@ pub fn steady_halves_after_s(a: &Half, b: &Half, snap_s: f64, t_max: f64) -> Opt
 /// same operations in the same order as `pull_from_warm_s`, so the same
 /// number to the bit (tested).
 enum WarmPull<'a> {
-    /// A linear law whose steady rise is not the threshold's: the pull
-    /// from `from` is `k ln((inf − from) / (inf − th))`; `reaches` is
-    /// whether the steady rise `inf` is above the threshold `th`.
+    /// A linear law with a net loss: the pull from `from` is
+    /// `k ln((inf − from) / (inf − th))`. When the steady rise `inf` is
+    /// not above the threshold `th` the ratio is negative, infinite or
+    /// below 1, and the time is refused as `pull_from_warm_s` refuses it.
     Linear {
         tau_cool_s: f64,
         th: f64,
         inf: f64,
         k: f64,
         d_to: f64,
-        reaches: bool,
     },
     /// Anything else: the general path.
     General(&'a Half<'a>),
@@ -306,7 +306,6 @@ impl<'a> WarmPull<'a> {
                     inf,
                     k: a.c_th_ws_per_c / le,
                     d_to: inf - th,
-                    reaches: !(le > 0.0 && th >= inf),
                 };
             }
         }
@@ -321,14 +320,10 @@ impl<'a> WarmPull<'a> {
                 inf,
                 k,
                 d_to,
-                reaches,
             } => {
                 let from = th * (-cooled_s / tau_cool_s).exp();
                 if from >= th {
                     return Some(0.0);
-                }
-                if !reaches {
-                    return None;
                 }
                 let t = k * ((inf - from) / d_to).ln();
                 (t.is_finite() && t >= 0.0).then_some(t)
