@@ -781,4 +781,25 @@ mod tests {
             a.pull_from_warm_s(&law, 0.7644, 1.0)
         );
     }
+
+    #[test]
+    fn just_above_the_threshold_the_long_steady_halves_are_still_found() {
+        // At 0.5391 A, 0.03 % above the 0.5389 A threshold, a pull from
+        // ambient takes 9.38 s; the steady halves are a little shorter,
+        // and the search finds them as it finds short ones.
+        let a = reference();
+        let (n, i) = (0.7644, 0.5391);
+        let half = Half {
+            actuator: &a,
+            law: a.current_law(i),
+            n_n: n,
+        };
+        let t_max = a.pull_from_ambient_s(n, i).unwrap();
+        let (t1, t2) = steady_halves_s(&half, &half, 0.0).unwrap();
+        assert_eq!(t1, t2);
+        assert!(t1 > 0.5 * t_max && t1 < t_max, "{t1} of {t_max}");
+        // The fixed point: a pull after the other's half is that half.
+        let again = a.pull_from_warm_s(&half.law, n, t1).unwrap();
+        assert!((again - t1).abs() < 1e-12 * t1, "{again} vs {t1}");
+    }
 }
