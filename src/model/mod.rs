@@ -691,6 +691,39 @@ mod tests {
     }
 
     #[test]
+    fn an_actuator_tied_short_starts_under_tension_and_needs_less_force() {
+        // Tied 0.5 mm shorter than its 69 mm anchors, the actuator is
+        // stretched about 0.5 mm at rest: a preload of 0.141 N that the pull
+        // no longer has to add, so N falls by as much (and 2.5 mN more:
+        // the shorter actuator is a little stiffer) and so does the
+        // threshold.
+        let inputs = |sets: &[&str]| {
+            let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+            crate::build::build(&load(&Source::reference(), &sets).unwrap())
+                .unwrap()
+                .inputs
+        };
+        let free = inputs(&[]);
+        let tied = inputs(&["actuator.tie_length_mm=68.5"]);
+        for k in 0..2 {
+            let (f, t) = (&free.halves[k], &tied.halves[k]);
+            assert_eq!(f.preload_n, 0.0);
+            assert!((t.preload_n - 0.141).abs() < 1e-3, "{}", t.preload_n);
+            let drop = f.n_n - t.n_n;
+            assert!(
+                (drop - t.preload_n).abs() < 5e-3,
+                "{drop} vs {}",
+                t.preload_n
+            );
+        }
+        let (i_free, i_tied) = (
+            super::predict(&free).i_min_a.unwrap(),
+            super::predict(&tied).i_min_a.unwrap(),
+        );
+        assert!(i_tied < i_free, "{i_tied} vs {i_free}");
+    }
+
+    #[test]
     fn a_sweep_row_says_what_the_prediction_says() {
         // The sweep's shorter path gives the same numbers to the bit as the
         // full prediction, for every template, both heat models and
