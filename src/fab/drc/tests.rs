@@ -695,6 +695,26 @@ fn a_fold_crossing_a_hole_off_its_middle_is_found() {
     // reach it, does not (their boxes overlap the hole's).
     assert!(!crosses((11.0, 0.0), (17.0, 6.0)));
     assert!(!crosses((7.0, 0.0), (9.2, 2.2)));
+    // A square hole near one end of a fold, its sides crossed at their
+    // middles (no vertex on the fold): found. A fold that only touches
+    // the square's corner stays outside it.
+    let mut s = square_with_hole(Contour::rect(2.0, 2.0, 2.0, 2.0));
+    s.folds.push(Fold {
+        a: Point::new(0.0, 3.0),
+        b: Point::new(20.0, 3.0),
+        angle_deg: 90.0,
+        faces: [0, 0],
+        part: "p".into(),
+    });
+    let found = |s: &crate::sheet::Sheet| {
+        rules(s, &Profile::default())
+            .iter()
+            .any(|(k, _)| *k == Rule::FoldCrossesHole)
+    };
+    assert!(found(&s));
+    s.folds[0].a = Point::new(0.0, 8.0);
+    s.folds[0].b = Point::new(8.0, 0.0);
+    assert!(!found(&s));
 }
 
 #[test]
