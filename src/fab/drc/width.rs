@@ -32,9 +32,9 @@ pub(super) fn narrowest_below(c: &Contour, limit_mm: f64) -> Option<(f64, Point)
 /// Minimum width of a hole (diameter of a circle, width of a slot), mm.
 pub(super) fn hole_width(c: &Contour) -> f64 {
     let segs: Vec<_> = c.segments().collect();
-    // Circles and slots: twice the smallest arc radius (the sampled
-    // search finds nothing across a hole shorter round than 3 widths + 1
-    // mm, such as a small circle, whatever points it repeats).
+    // Circles and slots: twice the smallest arc radius (the sampled search
+    // counts a point across only past 3 widths + 1 mm along the contour,
+    // so it finds nothing across a circle, whatever points it repeats).
     let arc_min = segs
         .iter()
         .filter_map(|s| s.arc_center_radius().map(|(_, r)| 2.0 * r))
