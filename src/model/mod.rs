@@ -483,15 +483,21 @@ pub struct Outcome {
 /// `predict_with(inp, false).outcome()`, for less work.
 #[must_use]
 pub fn outcome(inp: &Inputs) -> Outcome {
-    let c = core(inp);
-    Outcome {
-        t_osc_s: c.t_osc,
-        oscillates: c.oscillates,
-        i_min_a: c.i_min,
-        limit: c.v.reason,
-        t_osc_eq2_s: if c.two { c.eq2 } else { None },
-        t_osc_leftover_s: c.leftover,
-        stall_margin_n: c.v.leftover_force_n.and(c.v.reset_margin_n),
+    core(inp).outcome()
+}
+
+impl Core {
+    /// The row's numbers; [`predict_with`] takes its own from here too.
+    fn outcome(&self) -> Outcome {
+        Outcome {
+            t_osc_s: self.t_osc,
+            oscillates: self.oscillates,
+            i_min_a: self.i_min,
+            limit: self.v.reason,
+            t_osc_eq2_s: if self.two { self.eq2 } else { None },
+            t_osc_leftover_s: self.leftover,
+            stall_margin_n: self.v.leftover_force_n.and(self.v.reset_margin_n),
+        }
     }
 }
 
@@ -506,17 +512,18 @@ pub fn predict(inp: &Inputs) -> Prediction {
 /// stops oscillation.
 pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     let i = inp.current_a;
+    let c = core(inp);
+    let o = c.outcome();
     let Core {
         v,
         two,
-        i_min,
         eq2,
         leftover,
         halves_used,
         runs,
         oscillates,
-        t_osc,
-    } = core(inp);
+        ..
+    } = c;
     let used = if two { 2 } else { 1 };
     let delay = if runs && !two { eq2 } else { None };
     let half_periods = if oscillates { halves_used } else { None };
@@ -575,17 +582,17 @@ pub fn predict_with(inp: &Inputs, full: bool) -> Prediction {
     Prediction {
         model: inp.heat_model,
         current_a: i,
-        t_osc_s: t_osc,
+        t_osc_s: o.t_osc_s,
         delay_s: delay,
         half_periods_s: half_periods,
         duty_cycle: half_periods.map(|[x, y]| x / (x + y)),
-        i_min_a: i_min,
-        oscillates,
+        i_min_a: o.i_min_a,
+        oscillates: o.oscillates,
         reasons,
         warnings,
-        limit: v.reason,
-        t_osc_eq2_s: if two { eq2 } else { None },
-        t_osc_leftover_s: leftover,
+        limit: o.limit,
+        t_osc_eq2_s: o.t_osc_eq2_s,
+        t_osc_leftover_s: o.t_osc_leftover_s,
         t_cool_s: t_cool,
         stall,
         window_a: window,
