@@ -210,6 +210,7 @@ fn shapes_nest_ten_oscillators_with_the_clearance_kept() {
         cutfold::panel::place_shapes(std::slice::from_ref(&b.sheet), 10, (300.0, 300.0), 3.0)
             .unwrap();
     assert_eq!(panel.placements.len(), 10);
+    assert_eq!(panel.stocks.len(), 3, "four on a sheet");
     assert!(panel.placements.iter().any(|p| p.rotation_deg != 0));
     for st in &panel.stocks {
         let outlines: Vec<Vec<kurbo::Point>> = st
@@ -249,10 +250,11 @@ fn shapes_nest_ten_oscillators_with_the_clearance_kept() {
 
 /// Issue 13: ten reference oscillators on fewer than three 300 mm sheets,
 /// twenty on at most the area bound + 1, with the utilisation reported.
-/// Not met by the boxed frame (186 x 130 mm): bottom-left fill puts three
-/// on a sheet, so ten take four sheets and twenty seven (bounds 2 and 3).
+/// Not met by the boxed frame (186 x 130 mm): the placement search puts
+/// four on a sheet (five would be 51 % of it), so ten take three sheets
+/// and twenty five (bounds 2 and 3).
 #[test]
-#[ignore = "nesting target not yet met with the boxed frame: 10 copies take 4 sheets (bound 2), 20 take 7 (bound 3); run with --ignored"]
+#[ignore = "nesting target not met with the boxed frame: 10 copies take 3 sheets (bound 2), 20 take 5 (bound 3); run with --ignored"]
 fn shapes_nest_within_one_sheet_of_the_area_bound() {
     let b = common::reference(&[]);
     for (copies, most) in [(10, 2), (20, usize::MAX)] {

@@ -53,6 +53,8 @@ mod raster;
 mod rect;
 mod render;
 mod shape;
+#[cfg(test)]
+mod tests;
 
 pub use rect::place;
 pub use render::{render, stale_files};

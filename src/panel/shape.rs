@@ -1,92 +1,216 @@
 //! True-shape placement: bottom-left fill on occupancy rasters (see
-//! [`super::raster`]).
+//! [`super::raster`]), with a search over the parts' rotations.
 
 use super::raster::{Grid, Mask, CELL_MM};
 use super::{Panel, Placement, Stock};
 use crate::sheet::{Layer, Sheet};
 use kurbo::{Affine, Vec2};
 
+/// Most work one stock sheet's placement search does, in positions
+/// tested by the bottom-left scans (a count, not a time, so the panel is
+/// the same on every machine). A 300 × 300 mm sheet of reference
+/// oscillators, every sequence of quarter turns tried, takes 28,000
+/// (10 ms); the budget stops the search on large sheets after about
+/// 0.3 s.
+pub const SEARCH_BUDGET: u64 = 1_000_000;
+
 /// Places `copies` of each design by their outlines: each part's film
 /// (less its holes and openings, so other parts can sit in its cut-outs)
-/// rasterised conservatively at 0.5 mm, then bottom-left fill, largest
-/// parts first, over the rotations 0°, 90°, 180° and 270°, on the first
-/// stock sheet where the part fits. Parts keep `clearance_mm` from each
-/// other and from the stock edge.
+/// rasterised conservatively at 0.5 mm. Parts go largest first, each at
+/// the lowest, then leftmost, free position for its rotation (0°, 90°,
+/// 180° or 270°), sheet by sheet. On each sheet a depth-first search over
+/// the rotations (the lowest position first, so its first answer is plain
+/// bottom-left fill) keeps the sequence that puts the most film on the
+/// sheet, within [`SEARCH_BUDGET`]. A part that fits no more goes on the
+/// next sheet. Parts keep `clearance_mm` from each other and from the
+/// stock edge.
 pub fn place_shapes(
     designs: &[Sheet],
     copies: usize,
     stock_mm: (f64, f64),
     clearance_mm: f64,
 ) -> Result<Panel, String> {
+    place_within(designs, copies, stock_mm, clearance_mm, SEARCH_BUDGET)
+}
+
+/// [`place_shapes`] with the search's budget (positions tested per sheet);
+/// 0 gives plain bottom-left fill.
+pub(super) fn place_within(
+    designs: &[Sheet],
+    copies: usize,
+    stock_mm: (f64, f64),
+    clearance_mm: f64,
+    budget: u64,
+) -> Result<Panel, String> {
     let r = clearance_mm / 2.0;
     let masks: Vec<Vec<Mask>> = designs
         .iter()
         .map(|d| (0..4u8).map(|q| Mask::new(d, q, r)).collect())
         .collect();
-    let mut order: Vec<(usize, usize)> = Vec::new();
-    for d in 0..designs.len() {
-        for c in 0..copies {
-            order.push((d, c));
+    let areas: Vec<f64> = designs.iter().map(Sheet::area_mm2).collect();
+    let empty = Grid::new(stock_mm.0, stock_mm.1, r);
+    for (d, m) in masks.iter().enumerate() {
+        if m.iter().all(|m| empty.bottom_left(m, &mut 0).is_none()) {
+            let bb = designs[d].bounding_box();
+            return Err(format!(
+                "{} is {:.1} × {:.1} mm with {clearance_mm} mm clearance; it does not fit the {} × {} mm stock in any rotation",
+                designs[d].design,
+                bb.width(),
+                bb.height(),
+                stock_mm.0,
+                stock_mm.1
+            ));
         }
     }
-    order.sort_by(|a, b| {
-        let area = |i: usize| designs[i].area_mm2();
-        area(b.0).total_cmp(&area(a.0)).then(a.cmp(b))
-    });
-    let mut grids: Vec<Grid> = Vec::new();
+    let mut left: Vec<(usize, usize)> = Vec::new();
+    for d in 0..designs.len() {
+        for c in 0..copies {
+            left.push((d, c));
+        }
+    }
+    left.sort_by(|a, b| areas[b.0].total_cmp(&areas[a.0]).then(a.cmp(b)));
+    // A sheet of one design alone is the same search every time: its
+    // pattern is found once and its first parts reused.
+    let mut pattern: Vec<Option<Vec<Spot>>> = vec![None; designs.len()];
     let mut stocks: Vec<Stock> = Vec::new();
     let mut placements = Vec::new();
-    for &(d, c) in &order {
-        let best_on = |g: &Grid| {
-            masks[d]
-                .iter()
-                .enumerate()
-                .filter_map(|(q, m)| g.bottom_left(m).map(|(i, j)| (j, i, q)))
-                .min()
+    while !left.is_empty() {
+        let d0 = left[0].0;
+        let single = left.iter().all(|p| p.0 == d0);
+        let spots: Vec<Spot> = match &pattern[d0] {
+            Some(p) if single => p.iter().copied().filter(|s| s.k < left.len()).collect(),
+            _ => {
+                let s = search(&empty, &left, &masks, &areas, budget);
+                if single {
+                    pattern[d0] = Some(s.clone());
+                }
+                s
+            }
         };
-        let mut spot = None;
-        for (k, g) in grids.iter().enumerate() {
-            if let Some(s) = best_on(g) {
-                spot = Some((k, s));
-                break;
-            }
+        let k = stocks.len();
+        let mut sheets = Vec::new();
+        for s in &spots {
+            let (d, c) = left[s.k];
+            let m = &masks[d][s.q];
+            let t = Vec2::new(s.i as f64 * CELL_MM, s.j as f64 * CELL_MM);
+            let mut copy = m.sheet.transformed(Affine::translate(t));
+            copy.labels.retain(|l| l.layer != Layer::Annotate);
+            let bb = copy.bounding_box();
+            sheets.push(copy);
+            placements.push(Placement {
+                design: designs[d].design.clone(),
+                copy: c + 1,
+                stock: k + 1,
+                at_mm: (bb.x0, bb.y0),
+                rotation_deg: 90 * s.q as u32,
+            });
         }
-        if spot.is_none() {
-            let g = Grid::new(stock_mm.0, stock_mm.1, r);
-            match best_on(&g) {
-                Some(s) => {
-                    grids.push(g);
-                    stocks.push(Stock { sheets: Vec::new() });
-                    spot = Some((grids.len() - 1, s));
-                }
-                None => {
-                    let bb = designs[d].bounding_box();
-                    return Err(format!(
-                        "{} is {:.1} × {:.1} mm with {clearance_mm} mm clearance; it does not fit the {} × {} mm stock in any rotation",
-                        designs[d].design,
-                        bb.width(),
-                        bb.height(),
-                        stock_mm.0,
-                        stock_mm.1
-                    ));
-                }
-            }
+        stocks.push(Stock { sheets });
+        let mut taken = vec![false; left.len()];
+        for s in &spots {
+            taken[s.k] = true;
         }
-        let (k, (j, i, q)) = spot.expect("placed");
-        let m = &masks[d][q];
-        grids[k].take(m, i, j);
-        let t = Vec2::new(i as f64 * CELL_MM, j as f64 * CELL_MM);
-        let mut copy = m.sheet.transformed(Affine::translate(t));
-        copy.labels.retain(|l| l.layer != Layer::Annotate);
-        let bb = copy.bounding_box();
-        stocks[k].sheets.push(copy);
-        placements.push(Placement {
-            design: designs[d].design.clone(),
-            copy: c + 1,
-            stock: k + 1,
-            at_mm: (bb.x0, bb.y0),
-            rotation_deg: 90 * q as u32,
+        let mut n = 0;
+        left.retain(|_| {
+            n += 1;
+            !taken[n - 1]
         });
     }
     Ok(Panel::new(stock_mm, stocks, placements))
+}
+
+/// One part on a sheet: its index in the queue, quarter turns and
+/// raster position (cells).
+#[derive(Clone, Copy, Debug)]
+struct Spot {
+    k: usize,
+    q: usize,
+    i: usize,
+    j: usize,
+}
+
+/// The parts of `queue` (design, copy) for one empty sheet `empty`: the
+/// sequence of rotations, each part at its bottom-left position, that puts
+/// the most film on it. Not empty: the caller has checked that every
+/// design fits an empty sheet.
+fn search(
+    empty: &Grid,
+    queue: &[(usize, usize)],
+    masks: &[Vec<Mask>],
+    areas: &[f64],
+    budget: u64,
+) -> Vec<Spot> {
+    let mut s = Search {
+        budget,
+        queue,
+        masks,
+        areas,
+        work: 0,
+        all_mm2: queue.iter().map(|p| areas[p.0]).sum(),
+        cur: Vec::new(),
+        best: (0.0, Vec::new()),
+    };
+    s.go(empty, 0, 0.0, &vec![[Some((0, 0)); 4]; masks.len()]);
+    s.best.1
+}
+
+struct Search<'a> {
+    /// Positions the search may test before it keeps its best.
+    budget: u64,
+    queue: &'a [(usize, usize)],
+    masks: &'a [Vec<Mask>],
+    areas: &'a [f64],
+    /// Positions tested so far.
+    work: u64,
+    /// Film of the whole queue, mm²: a sheet that holds it all ends the
+    /// search.
+    all_mm2: f64,
+    cur: Vec<Spot>,
+    /// Film placed (mm²) and the spots of the best sequence yet.
+    best: (f64, Vec<Spot>),
+}
+
+impl Search<'_> {
+    /// Places the first part from `start` on that fits `g` in each of its
+    /// rotations in turn, lowest position first, and goes on; a part that
+    /// fits in no rotation is left for a later sheet. `from[d][q]` is
+    /// where design `d`'s bottom-left scan in rotation `q` starts on `g`
+    /// (`None`: it fits nowhere on `g`).
+    fn go(&mut self, g: &Grid, start: usize, film_mm2: f64, from: &[[Option<(usize, usize)>; 4]]) {
+        let mut from = from.to_vec();
+        for k in start..self.queue.len() {
+            let d = self.queue[k].0;
+            let mut spots: Vec<(usize, usize, usize)> = Vec::new();
+            for (q, m) in self.masks[d].iter().enumerate() {
+                let found =
+                    from[d][q].and_then(|(j, i)| g.bottom_left_from(m, (j, i), &mut self.work));
+                from[d][q] = found.map(|(i, j)| (j, i));
+                if let Some((i, j)) = found {
+                    spots.push((j, i, q));
+                }
+            }
+            if spots.is_empty() {
+                // Later copies of this design are skipped at once.
+                continue;
+            }
+            spots.sort_unstable();
+            for (n, &(j, i, q)) in spots.iter().enumerate() {
+                // The first branch always runs to its end: it is plain
+                // bottom-left fill, the least the search gives.
+                if n > 0 && (self.work > self.budget || self.best.0 >= self.all_mm2) {
+                    break;
+                }
+                let mut next = g.clone();
+                next.take(&self.masks[d][q], i, j);
+                self.cur.push(Spot { k, q, i, j });
+                self.go(&next, k + 1, film_mm2 + self.areas[d], &from);
+                self.cur.pop();
+            }
+            return;
+        }
+        // Nothing more fits this sheet.
+        if film_mm2 > self.best.0 + 1e-6 {
+            self.best = (film_mm2, self.cur.clone());
+        }
+    }
 }
