@@ -11,7 +11,7 @@
 //! therefore at least the clearance apart, and a border of half the
 //! clearance is taken on the stock, so parts keep the whole clearance
 //! from its edge. Each part's position is the lowest, then leftmost,
-//! free one ([`Grid::bottom_left`]); [`super::shape`] searches the
+//! free one ([`Grid::bottom_left_from`]); [`super::shape`] searches the
 //! rotations.
 //!
 //! The scan skips: a run of the part's cells that meets a taken cell
@@ -219,15 +219,11 @@ impl Grid {
         None
     }
 
-    /// The lowest, then leftmost, free position (cells) for `m`; adds
-    /// the positions it tested to `work` (the placement search's budget
-    /// counts them, so it ends at the same point on every machine).
-    pub fn bottom_left(&self, m: &Mask, work: &mut u64) -> Option<(usize, usize)> {
-        self.bottom_left_from(m, (0, 0), work)
-    }
-
-    /// Like [`Grid::bottom_left`], scanning from row `from.0`, column
-    /// `from.1` on. Taking cells never frees a position, so a position
+    /// The lowest, then leftmost, free position (column, row in cells)
+    /// for `m`, scanning from row `from.0`, column `from.1` on; adds the
+    /// positions it tested to `work` (the placement search's budget counts
+    /// them, so it ends at the same point on every machine). Taking cells
+    /// never frees a position, so a position
     /// found (or passed) on this grid before more parts were taken is
     /// where the scan can start again: that keeps bottom-left fill from
     /// rescanning the filled part of the sheet for every part.

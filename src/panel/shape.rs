@@ -49,19 +49,6 @@ pub(super) fn place_within(
         .collect();
     let areas: Vec<f64> = designs.iter().map(Sheet::area_mm2).collect();
     let empty = Grid::new(stock_mm.0, stock_mm.1, r);
-    for (d, m) in masks.iter().enumerate() {
-        if m.iter().all(|m| empty.bottom_left(m, &mut 0).is_none()) {
-            let bb = designs[d].bounding_box();
-            return Err(format!(
-                "{} is {:.1} × {:.1} mm with {clearance_mm} mm clearance; it does not fit the {} × {} mm stock in any rotation",
-                designs[d].design,
-                bb.width(),
-                bb.height(),
-                stock_mm.0,
-                stock_mm.1
-            ));
-        }
-    }
     let mut left: Vec<(usize, usize)> = Vec::new();
     for d in 0..designs.len() {
         for c in 0..copies {
@@ -77,9 +64,11 @@ pub(super) fn place_within(
     while !left.is_empty() {
         let d0 = left[0].0;
         let single = left.iter().all(|p| p.0 == d0);
+        // Once the queue holds one design it stays so: a pattern found
+        // for it is reused.
         let spots: Vec<Spot> = match &pattern[d0] {
-            Some(p) if single => p.iter().copied().filter(|s| s.k < left.len()).collect(),
-            _ => {
+            Some(p) => p.iter().copied().filter(|s| s.k < left.len()).collect(),
+            None => {
                 let s = search(&empty, &left, &masks, &areas, budget);
                 if single {
                     pattern[d0] = Some(s.clone());
@@ -87,6 +76,19 @@ pub(super) fn place_within(
                 s
             }
         };
+        // The queue's first part is tried first on the empty sheet: if
+        // the search did not place it, it fits no sheet.
+        if spots.first().is_none_or(|s| s.k != 0) {
+            let bb = designs[d0].bounding_box();
+            return Err(format!(
+                "{} is {:.1} × {:.1} mm with {clearance_mm} mm clearance; it does not fit the {} × {} mm stock in any rotation",
+                designs[d0].design,
+                bb.width(),
+                bb.height(),
+                stock_mm.0,
+                stock_mm.1
+            ));
+        }
         let k = stocks.len();
         let mut sheets = Vec::new();
         for s in &spots {
@@ -131,8 +133,7 @@ struct Spot {
 
 /// The parts of `queue` (design, copy) for one empty sheet `empty`: the
 /// sequence of rotations, each part at its bottom-left position, that puts
-/// the most film on it. Not empty: the caller has checked that every
-/// design fits an empty sheet.
+/// the most film on it (empty if no part fits).
 fn search(
     empty: &Grid,
     queue: &[(usize, usize)],

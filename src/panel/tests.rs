@@ -223,12 +223,22 @@ fn naive_hits(g: &super::raster::Grid, m: &Mask, i: usize, j: usize) -> bool {
 #[test]
 fn the_skipping_scan_finds_what_a_cell_by_cell_scan_finds() {
     use super::raster::Grid;
-    // Random grids: squares and frames taken at pseudo-random spots, then
-    // every mask's bottom-left position from several starting points
-    // against the naive row-major scan.
-    let masks: Vec<Mask> = [square("a", 7.0), frame(12.0, 3.0), square("b", 2.0)]
+    // Random grids, with and without a taken border: squares, frames and
+    // an L taken at pseudo-random spots, then every mask's bottom-left
+    // position from several starting points against the naive row-major
+    // scan. The L's long run starts far from column 0, so a wrong skip
+    // shows.
+    let l = Sheet {
+        design: "l".into(),
+        faces: vec![face(
+            "l",
+            &[(0., 0.), (9., 0.), (9., 9.), (7., 9.), (7., 2.), (0., 2.)],
+        )],
+        ..Sheet::default()
+    };
+    let masks: Vec<Mask> = [square("a", 7.0), frame(12.0, 3.0), square("b", 2.0), l]
         .iter()
-        .flat_map(|s| (0..2u8).map(move |q| Mask::new(s, q, 0.5)))
+        .flat_map(|s| (0..4u8).map(move |q| Mask::new(s, q, 0.5)))
         .collect();
     let mut seed = 12345u64;
     let mut rnd = |n: usize| {
@@ -237,10 +247,11 @@ fn the_skipping_scan_finds_what_a_cell_by_cell_scan_finds() {
             .wrapping_add(1442695040888963407);
         (seed >> 33) as usize % n
     };
-    let mut checked = 0;
-    for _ in 0..12 {
-        let mut g = Grid::new(40.0, 30.0, 0.5);
-        for _ in 0..rnd(6) {
+    let (mut found, mut none) = (0, 0);
+    for round in 0..40 {
+        let edge_mm = if round % 2 == 0 { 0.0 } else { 0.5 };
+        let mut g = Grid::new(40.0, 25.0, edge_mm);
+        for _ in 0..rnd(9) {
             let m = &masks[rnd(masks.len())];
             let (i, j) = (rnd(g.w - m.w + 1), rnd(g.h - m.h + 1));
             g.take(m, i, j);
@@ -255,12 +266,69 @@ fn the_skipping_scan_finds_what_a_cell_by_cell_scan_finds() {
                 assert_eq!(
                     g.bottom_left_from(m, from, &mut work),
                     naive,
-                    "from {from:?}"
+                    "round {round}, from {from:?}"
                 );
                 assert!(work > 0);
-                checked += usize::from(naive.is_some());
+                if naive.is_some() {
+                    found += 1;
+                } else {
+                    none += 1;
+                }
             }
         }
     }
-    assert!(checked > 20, "{checked} positions found");
+    assert!(found > 100 && none > 20, "{found} found, {none} not");
+}
+
+#[test]
+fn a_mask_wider_or_taller_than_the_grid_fits_nowhere() {
+    use super::raster::Grid;
+    let wide = Mask::new(&square("w", 30.0), 0, 0.5);
+    for (w_mm, h_mm) in [(20.0, 100.0), (100.0, 20.0), (20.0, 20.0)] {
+        let g = Grid::new(w_mm, h_mm, 0.0);
+        assert_eq!(
+            g.bottom_left_from(&wide, (0, 0), &mut 0),
+            None,
+            "{w_mm} × {h_mm}"
+        );
+    }
+    // It does fit a grid its own size, at the one position there is.
+    let g = Grid::new(wide.w as f64 * CELL_MM, wide.h as f64 * CELL_MM, 0.0);
+    assert_eq!(g.bottom_left_from(&wide, (0, 0), &mut 0), Some((0, 0)));
+}
+
+#[test]
+fn taking_a_mask_sets_exactly_its_cells_at_any_column() {
+    use super::raster::Grid;
+    // Columns on, just before and just past a 64-cell word boundary.
+    let m = Mask::new(&frame(40.0, 6.0), 0, 0.5);
+    assert!(m.w > 64, "the mask spans two words");
+    for i in [0, 1, 5, 63, 64, 65, 127, 128, 130] {
+        let mut g = Grid::new(200.0, 60.0, 0.0);
+        g.take(&m, i, 3);
+        for y in 0..g.h {
+            for x in 0..g.w {
+                let want = x >= i && y >= 3 && x - i < m.w && y - 3 < m.h && m.get(x - i, y - 3);
+                assert_eq!(g.get(x, y), want, "taken at {i}: cell ({x}, {y})");
+            }
+        }
+    }
+}
+
+#[test]
+fn a_part_that_fits_no_sheet_is_named() {
+    // The 400 × 5 mm strip is placed after the larger square: the first
+    // sheet takes the square, then the strip fits nowhere, in any turn.
+    let strip = Sheet {
+        design: "strip".into(),
+        faces: vec![face("s", &[(0., 0.), (400., 0.), (400., 5.), (0., 5.)])],
+        ..Sheet::default()
+    };
+    let e = place_shapes(&[square("sq", 100.0), strip], 1, (300.0, 300.0), 3.0).unwrap_err();
+    assert_eq!(
+        e,
+        "strip is 400.0 × 5.0 mm with 3 mm clearance; it does not fit the 300 × 300 mm stock in any rotation"
+    );
+    let e = place_shapes(&[square("sq", 296.0)], 2, (300.0, 300.0), 3.0).unwrap_err();
+    assert!(e.starts_with("sq is 296.0 × 296.0 mm"), "{e}");
 }
