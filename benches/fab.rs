@@ -1,7 +1,7 @@
 //! Benchmarks: the cut plan (one precedence-aware tour) for 50 to 500
 //! oscillators on one sheet, with its travel against the nearest-neighbour
-//! baseline and the spanning-tree lower bound, and panel placement as
-//! copies grow.
+//! baseline and the spanning-tree lower bound, and panel placement (by
+//! shape and by bounding box) as copies grow.
 //!
 //!     cargo bench --bench fab
 //!     cargo bench --bench fab -- --measurement-time 2   # quicker
@@ -117,6 +117,22 @@ fn bench(c: &mut Criterion) {
             p.stocks.len(),
             100.0 * p.utilisation,
             t.elapsed().as_secs_f64()
+        );
+    }
+    // True-shape placement (the panel default): one 300 x 300 search
+    // reused per sheet, and 50 copies on one large sheet.
+    for (n, stock) in [(20usize, (300.0, 300.0)), (50, (1000.0, 1000.0))] {
+        g.bench_with_input(
+            BenchmarkId::new(format!("place by shape on {}x{}", stock.0, stock.1), n),
+            &n,
+            |b, &n| {
+                b.iter(|| {
+                    cutfold::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0)
+                        .unwrap()
+                        .stocks
+                        .len()
+                })
+            },
         );
     }
     for n in [10usize, 20, 40, 80] {

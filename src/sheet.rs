@@ -463,6 +463,39 @@ fn merge_collinear(c: &mut Contour) {
     }
 }
 
+/// Small sheets for the unit tests of the passes that read sheets.
+#[cfg(test)]
+pub(crate) mod test_util {
+    use super::{Face, Sheet};
+    use crate::geom::Contour;
+    use kurbo::Point;
+
+    /// A sheet named `design` of these faces and nothing else.
+    pub fn sheet_of(design: &str, faces: Vec<Face>) -> Sheet {
+        Sheet {
+            design: design.into(),
+            faces,
+            ..Sheet::default()
+        }
+    }
+
+    /// A face of part `p` with this outline.
+    pub fn face(name: &str, outline: Contour) -> Face {
+        Face {
+            part: "p".into(),
+            name: name.into(),
+            outline,
+            role: None,
+        }
+    }
+
+    /// A face of part `p` through these points (x, y in mm).
+    pub fn face_through(name: &str, pts: &[(f64, f64)]) -> Face {
+        let pts: Vec<Point> = pts.iter().map(|&(x, y)| Point::new(x, y)).collect();
+        face(name, Contour::polygon(&pts))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -463,25 +463,10 @@ fn a_laser_set_to_score_its_valleys_times_them_at_its_scoring_speed() {
 }
 
 /// A face of part `p` with a straight-edged outline through `pts`.
-fn face_through(name: &str, pts: &[(f64, f64)]) -> crate::sheet::Face {
-    crate::sheet::Face {
-        part: "p".into(),
-        name: name.into(),
-        outline: Contour::polygon(
-            &pts.iter()
-                .map(|&(x, y)| Point::new(x, y))
-                .collect::<Vec<_>>(),
-        ),
-        role: None,
-    }
-}
+use crate::sheet::test_util::face_through;
 
 fn sheet_of(faces: Vec<crate::sheet::Face>) -> Sheet {
-    Sheet {
-        design: "t".into(),
-        faces,
-        ..Sheet::default()
-    }
+    crate::sheet::test_util::sheet_of("t", faces)
 }
 
 #[test]

@@ -1,40 +1,27 @@
 use super::place_shapes;
 use super::raster::{Mask, CELL_MM};
 use crate::geom::Contour;
-use crate::sheet::{Face, Hole, Sheet};
+use crate::sheet::test_util::{face_through as face, sheet_of};
+use crate::sheet::{Hole, Sheet};
 use kurbo::Point;
 
-fn face(name: &str, pts: &[(f64, f64)]) -> Face {
-    Face {
-        part: "p".into(),
-        name: name.into(),
-        outline: Contour::polygon(
-            &pts.iter()
-                .map(|&(x, y)| Point::new(x, y))
-                .collect::<Vec<_>>(),
-        ),
-        role: None,
-    }
-}
-
 fn square(design: &str, side_mm: f64) -> Sheet {
-    Sheet {
-        design: design.into(),
-        faces: vec![face(
+    sheet_of(
+        design,
+        vec![face(
             "s",
             &[(0., 0.), (side_mm, 0.), (side_mm, side_mm), (0., side_mm)],
         )],
-        ..Sheet::default()
-    }
+    )
 }
 
 /// A `side_mm` square frame of four faces around a square opening
 /// `bar_mm` in from each edge.
 fn frame(side_mm: f64, bar_mm: f64) -> Sheet {
     let (s, b) = (side_mm, bar_mm);
-    Sheet {
-        design: "frame".into(),
-        faces: vec![
+    sheet_of(
+        "frame",
+        vec![
             face(
                 "bottom",
                 &[(0., 0.), (s, 0.), (s, b), (s - b, b), (b, b), (0., b)],
@@ -53,8 +40,7 @@ fn frame(side_mm: f64, bar_mm: f64) -> Sheet {
             ),
             face("left", &[(0., b), (b, b), (b, s - b), (0., s - b)]),
         ],
-        ..Sheet::default()
-    }
+    )
 }
 
 fn cell_of(m: &Mask, x_mm: f64, y_mm: f64) -> bool {
@@ -228,14 +214,13 @@ fn the_skipping_scan_finds_what_a_cell_by_cell_scan_finds() {
     // position from several starting points against the naive row-major
     // scan. The L's long run starts far from column 0, so a wrong skip
     // shows.
-    let l = Sheet {
-        design: "l".into(),
-        faces: vec![face(
+    let l = sheet_of(
+        "l",
+        vec![face(
             "l",
             &[(0., 0.), (9., 0.), (9., 9.), (7., 9.), (7., 2.), (0., 2.)],
         )],
-        ..Sheet::default()
-    };
+    );
     let masks: Vec<Mask> = [square("a", 7.0), frame(12.0, 3.0), square("b", 2.0), l]
         .iter()
         .flat_map(|s| (0..4u8).map(move |q| Mask::new(s, q, 0.5)))
@@ -319,11 +304,10 @@ fn taking_a_mask_sets_exactly_its_cells_at_any_column() {
 fn a_part_that_fits_no_sheet_is_named() {
     // The 400 × 5 mm strip is placed after the larger square: the first
     // sheet takes the square, then the strip fits nowhere, in any turn.
-    let strip = Sheet {
-        design: "strip".into(),
-        faces: vec![face("s", &[(0., 0.), (400., 0.), (400., 5.), (0., 5.)])],
-        ..Sheet::default()
-    };
+    let strip = sheet_of(
+        "strip",
+        vec![face("s", &[(0., 0.), (400., 0.), (400., 5.), (0., 5.)])],
+    );
     let e = place_shapes(&[square("sq", 100.0), strip], 1, (300.0, 300.0), 3.0).unwrap_err();
     assert_eq!(
         e,

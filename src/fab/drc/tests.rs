@@ -2,21 +2,10 @@
 use super::*;
 use crate::sheet::{Face, Fold, Hole};
 
-fn face(name: &str, outline: Contour) -> Face {
-    Face {
-        part: "p".into(),
-        name: name.into(),
-        outline,
-        role: None,
-    }
-}
+use crate::sheet::test_util::face;
 
 fn sheet(faces: Vec<Face>) -> Sheet {
-    Sheet {
-        design: "t".into(),
-        faces,
-        ..Sheet::default()
-    }
+    crate::sheet::test_util::sheet_of("t", faces)
 }
 
 /// A 20 × 20 mm face with one hole `h`.
