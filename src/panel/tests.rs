@@ -119,10 +119,17 @@ fn a_small_part_is_not_placed_on_a_big_one() {
         (big.design.as_str(), small.design.as_str()),
         ("big", "small")
     );
-    assert!(
-        small.at_mm.0 >= big.at_mm.0 + 100.0 + 3.0 - 1e-9,
-        "{small:?}"
-    );
+    // Beside it: the clearance apart, and at most four cells more (the
+    // raster's margin on both parts); the big one in the corner, the
+    // clearance from both edges and at most two cells more.
+    let gap = small.at_mm.0 - (big.at_mm.0 + 100.0);
+    assert!((3.0..=3.0 + 4.0 * CELL_MM).contains(&gap), "{small:?}");
+    for v in [big.at_mm.0, big.at_mm.1, small.at_mm.1] {
+        assert!(
+            (3.0..=3.0 + 2.0 * CELL_MM).contains(&v),
+            "{big:?} {small:?}"
+        );
+    }
 }
 
 #[test]
@@ -161,8 +168,47 @@ fn the_search_fits_four_oscillators_where_bottom_left_fill_fits_three() {
     let p = place_shapes(one, 10, (300.0, 300.0), 3.0).unwrap();
     assert_eq!(per(&p), [4, 4, 2]);
     let rotations: Vec<u32> = p.placements.iter().map(|p| p.rotation_deg).collect();
+    // The first sequence of four the search meets (a later one of equal
+    // film does not replace it).
+    assert_eq!(&rotations[..4], [0, 180, 270, 180]);
     assert_eq!(&rotations[..4], &rotations[4..8], "the pattern is reused");
     assert_eq!(&rotations[..2], &rotations[8..]);
+    let copies: Vec<(usize, usize)> = p.placements.iter().map(|p| (p.stock, p.copy)).collect();
+    assert_eq!(copies[..5], [(1, 1), (1, 2), (1, 3), (1, 4), (2, 5)]);
+    assert_eq!(copies[9], (3, 10));
+    let bb = sheet.bounding_box();
+    for (x, pl) in p
+        .stocks
+        .iter()
+        .flat_map(|s| s.sheets.iter())
+        .zip(&p.placements)
+    {
+        // The copy is turned as reported, within the stock less the
+        // clearance, its title text left off.
+        let b = x.bounding_box();
+        let (w, h) = if pl.rotation_deg % 180 == 0 {
+            (bb.width(), bb.height())
+        } else {
+            (bb.height(), bb.width())
+        };
+        assert!(
+            (b.width() - w).abs() < 1e-6 && (b.height() - h).abs() < 1e-6,
+            "{pl:?}"
+        );
+        assert_eq!((b.x0, b.y0), pl.at_mm);
+        assert!(
+            b.x0 >= 3.0 && b.y0 >= 3.0 && b.x1 <= 297.0 && b.y1 <= 297.0,
+            "{pl:?}"
+        );
+        assert!(x
+            .labels
+            .iter()
+            .all(|l| l.layer != crate::sheet::Layer::Annotate));
+    }
+    assert!(sheet
+        .labels
+        .iter()
+        .any(|l| l.layer == crate::sheet::Layer::Annotate));
     for k in 0..3 {
         let f = films(&p, k);
         for a in 0..f.len() {
