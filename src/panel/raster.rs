@@ -154,7 +154,6 @@ impl Mask {
 }
 
 /// A stock sheet's occupancy.
-#[derive(Clone)]
 pub struct Grid {
     pub w: usize,
     pub h: usize,
@@ -254,14 +253,27 @@ impl Grid {
 
     /// Takes the cells of `m` at (i, j).
     pub fn take(&mut self, m: &Mask, i: usize, j: usize) {
+        self.apply(m, i, j, |cell, v| *cell |= v);
+    }
+
+    /// Frees the cells of `m` at (i, j): undoes [`Grid::take`] at a
+    /// position that was free (none of those cells was taken before), so
+    /// the search can back out of a placement without a copy of the grid.
+    pub fn free(&mut self, m: &Mask, i: usize, j: usize) {
+        self.apply(m, i, j, |cell, v| *cell &= !v);
+    }
+
+    /// Applies `op` to each grid word the mask's rows at (i, j) fall on,
+    /// with the mask's bits shifted into place.
+    fn apply(&mut self, m: &Mask, i: usize, j: usize, op: impl Fn(&mut u64, u64)) {
         let (q0, off) = (i / 64, i % 64);
         for r in 0..m.h {
             for k in 0..m.words {
                 let v = m.bits[r * m.words + k];
                 let at = (j + r) * self.words + q0 + k;
-                self.bits[at] |= v << off;
+                op(&mut self.bits[at], v << off);
                 if off > 0 {
-                    self.bits[at + 1] |= v >> (64 - off);
+                    op(&mut self.bits[at + 1], v >> (64 - off));
                 }
             }
         }

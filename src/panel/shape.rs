@@ -48,7 +48,6 @@ pub(super) fn place_within(
         .map(|d| (0..4u8).map(|q| Mask::new(d, q, r)).collect())
         .collect();
     let areas: Vec<f64> = designs.iter().map(Sheet::area_mm2).collect();
-    let empty = Grid::new(stock_mm.0, stock_mm.1, r);
     let mut left: Vec<(usize, usize)> = Vec::new();
     for d in 0..designs.len() {
         for c in 0..copies {
@@ -69,7 +68,7 @@ pub(super) fn place_within(
         let spots: Vec<Spot> = match &pattern[d0] {
             Some(p) => p.iter().copied().filter(|s| s.k < left.len()).collect(),
             None => {
-                let s = search(&empty, &left, &masks, &areas, budget);
+                let s = search((stock_mm.0, stock_mm.1, r), &left, &masks, &areas, budget);
                 if single {
                     pattern[d0] = Some(s.clone());
                 }
@@ -131,11 +130,12 @@ struct Spot {
     j: usize,
 }
 
-/// The parts of `queue` (design, copy) for one empty sheet `empty`: the
+/// The parts of `queue` (design, copy) for one empty sheet (`stock`:
+/// width and height, mm, and the border taken at its edge, mm): the
 /// sequence of rotations, each part at its bottom-left position, that puts
 /// the most film on it (empty if no part fits).
 fn search(
-    empty: &Grid,
+    stock: (f64, f64, f64),
     queue: &[(usize, usize)],
     masks: &[Vec<Mask>],
     areas: &[f64],
@@ -151,7 +151,8 @@ fn search(
         cur: Vec::new(),
         best: (0.0, Vec::new()),
     };
-    s.go(empty, 0, 0.0, &vec![[Some((0, 0)); 4]; masks.len()]);
+    let mut g = Grid::new(stock.0, stock.1, stock.2);
+    s.go(&mut g, 0, 0.0, &vec![[Some((0, 0)); 4]; masks.len()]);
     s.best.1
 }
 
@@ -177,7 +178,13 @@ impl Search<'_> {
     /// fits in no rotation is left for a later sheet. `from[d][q]` is
     /// where design `d`'s bottom-left scan in rotation `q` starts on `g`
     /// (`None`: it fits nowhere on `g`).
-    fn go(&mut self, g: &Grid, start: usize, film_mm2: f64, from: &[[Option<(usize, usize)>; 4]]) {
+    fn go(
+        &mut self,
+        g: &mut Grid,
+        start: usize,
+        film_mm2: f64,
+        from: &[[Option<(usize, usize)>; 4]],
+    ) {
         let mut from = from.to_vec();
         for k in start..self.queue.len() {
             let d = self.queue[k].0;
@@ -201,11 +208,12 @@ impl Search<'_> {
                 if n > 0 && (self.work > self.budget || self.best.0 >= self.all_mm2) {
                     break;
                 }
-                let mut next = g.clone();
-                next.take(&self.masks[d][q], i, j);
+                // One grid for the whole search: take, go on, free again.
+                g.take(&self.masks[d][q], i, j);
                 self.cur.push(Spot { k, q, i, j });
-                self.go(&next, k + 1, film_mm2 + self.areas[d], &from);
+                self.go(g, k + 1, film_mm2 + self.areas[d], &from);
                 self.cur.pop();
+                g.free(&self.masks[d][q], i, j);
             }
             return;
         }

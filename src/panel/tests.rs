@@ -343,7 +343,31 @@ fn taking_a_mask_sets_exactly_its_cells_at_any_column() {
                 assert_eq!(g.get(x, y), want, "taken at {i}: cell ({x}, {y})");
             }
         }
+        // Freed again, the grid is as it was: here, all free.
+        g.free(&m, i, 3);
+        assert!(
+            (0..g.h).all(|y| (0..g.w).all(|x| !g.get(x, y))),
+            "freed at {i}"
+        );
     }
+    // On a grid with a border and another part, freeing a part taken at a
+    // free position leaves both.
+    let small = Mask::new(&square("s", 5.0), 0, 0.5);
+    let mut g = Grid::new(200.0, 60.0, 1.0);
+    g.take(&small, 70, 10);
+    let before: Vec<bool> = (0..g.h)
+        .flat_map(|y| (0..g.w).map(move |x| (x, y)))
+        .map(|(x, y)| g.get(x, y))
+        .collect();
+    let at = g.bottom_left_from(&m, (0, 0), &mut 0).expect("fits");
+    g.take(&m, at.0, at.1);
+    g.free(&m, at.0, at.1);
+    let after: Vec<bool> = (0..g.h)
+        .flat_map(|y| (0..g.w).map(move |x| (x, y)))
+        .map(|(x, y)| g.get(x, y))
+        .collect();
+    assert_eq!(before, after);
+    assert!(before.iter().filter(|&&c| c).count() > 2 * 400);
 }
 
 #[test]
