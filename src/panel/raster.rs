@@ -222,10 +222,10 @@ impl Grid {
     /// for `m`, scanning from row `from.0`, column `from.1` on; adds the
     /// positions it tested to `work` (the placement search's budget counts
     /// them, so it ends at the same point on every machine). Taking cells
-    /// never frees a position, so a position
-    /// found (or passed) on this grid before more parts were taken is
-    /// where the scan can start again: that keeps bottom-left fill from
-    /// rescanning the filled part of the sheet for every part.
+    /// never frees a position, so a position found (or passed) on this
+    /// grid before more parts were taken is where the scan can start
+    /// again: that keeps bottom-left fill from rescanning the filled part
+    /// of the sheet for every part.
     pub fn bottom_left_from(
         &self,
         m: &Mask,
