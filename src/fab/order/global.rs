@@ -7,7 +7,9 @@
 //! as long as every item still runs before every outline that holds it.
 //! This pass runs Or-opt (runs of up to [`OR_RUN`] paths, either way) and
 //! 2-opt moves (reversals of up to [`MAX_REVERSAL`] paths) drawn from
-//! neighbour lists over the joined tour, and takes a move only when it
+//! neighbour lists over the joined tour, moves a closed path whole to
+//! where any of its vertices is near (entered at the vertex that suits
+//! the new place), and takes a move only when it
 //! shortens the travel and breaks no precedence pair. A pair is checked by
 //! positions: an item's outlines are the members of every container that
 //! holds it, and a move can only break pairs it carries across each other.
@@ -24,6 +26,8 @@ const NEIGHBOURS: usize = 8;
 /// longer ones almost never keep the precedence on a panel (1,000 rather
 /// than 64 takes 0.5 % off the 50-copy panel's travel at no cost in time).
 const MAX_REVERSAL: usize = 1000;
+/// Neighbours per vertex of a closed path where it may be moved to.
+const WIDE: usize = 3;
 /// Improvement rounds over the joined tour at most.
 const GLOBAL_ROUNDS: usize = 3;
 
@@ -111,6 +115,24 @@ impl Planner<'_> {
                 .map(|q| reps[q].1)
                 .collect();
         }
+        // A closed path can be entered at any vertex: its candidate places
+        // are near any of them, not only near where it is entered now.
+        let mut wide: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
+        for (o, r) in reps.iter().enumerate() {
+            let nd = &self.nodes[r.1];
+            if !nd.closed || nd.pts.len() < 3 {
+                continue;
+            }
+            let mut w: Vec<usize> = nd
+                .pts
+                .iter()
+                .flat_map(|&p| grid.k_nearest(p, WIDE, o))
+                .map(|q| reps[q].1)
+                .collect();
+            w.sort_unstable();
+            w.dedup();
+            wide[r.1] = w;
+        }
         let mut pos: Vec<usize> = vec![usize::MAX; self.nodes.len()];
         for (p, u) in seq.iter().enumerate() {
             pos[node(u)] = p;
@@ -157,6 +179,15 @@ impl Planner<'_> {
                     } else {
                         i += 1;
                     }
+                }
+            }
+            // A closed path moved whole, entered at its best vertex there.
+            for i in 0..n {
+                let k = node(&seq[i]);
+                if !wide[k].is_empty()
+                    && self.move_closed(seq, &mut pos, &wide[k], i, head, prec, &node)
+                {
+                    improved = true;
                 }
             }
             if self.repick(seq, head, &end) {
@@ -242,6 +273,75 @@ impl Planner<'_> {
             }
         }
         let (lo, hi) = (i.min(at), (last + 1).max(at + len));
+        for (p, u) in seq.iter().enumerate().take(hi).skip(lo) {
+            pos[node(u)] = p;
+        }
+        true
+    }
+
+    /// Tries to move the closed path at seq[i] between two paths near any
+    /// of its vertices (`near`), entered at the vertex that suits the new
+    /// place best; returns whether it moved.
+    #[allow(clippy::too_many_arguments)]
+    fn move_closed(
+        &self,
+        seq: &mut [Unit],
+        pos: &mut [usize],
+        near: &[usize],
+        i: usize,
+        head: Point,
+        prec: &Prec,
+        node: &dyn Fn(&Unit) -> usize,
+    ) -> bool {
+        let end = End { via: &[], to: None };
+        let k = node(&seq[i]);
+        let pts = &self.nodes[k].pts;
+        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+        let e = self.entry(&seq[i]);
+        let gain = x.distance(e) + self.succ(seq, i, e, &end) - self.succ(seq, i, x, &end);
+        if gain <= GAIN_MM {
+            return false;
+        }
+        let mut best: Option<(f64, usize, usize)> = None;
+        for &v in near {
+            let p = pos[v];
+            for q in [p, p + 1] {
+                if q == i || q == i + 1 || q > seq.len() {
+                    continue;
+                }
+                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
+                let b = seq.get(q).map(|u| self.entry(u));
+                let to_b = |from: Point| b.map_or_else(|| end.cost(from), |b| from.distance(b));
+                let base = to_b(a);
+                let mut here: Option<(f64, usize)> = None;
+                for (vi, &pt) in pts.iter().enumerate() {
+                    let cost = a.distance(pt) + to_b(pt) - base;
+                    if here.is_none_or(|(c, _)| cost < c) {
+                        here = Some((cost, vi));
+                    }
+                }
+                let Some((cost, vi)) = here else { continue };
+                if gain - cost > GAIN_MM
+                    && best.is_none_or(|(c, _, _)| cost < c)
+                    && self.may_move(seq, pos, i, i, q, prec, node)
+                {
+                    best = Some((cost, q, vi));
+                }
+            }
+        }
+        let Some((_, q, vi)) = best else {
+            return false;
+        };
+        if q > i {
+            seq[i..q].rotate_left(1);
+        } else {
+            seq[q..=i].rotate_right(1);
+        }
+        let at = if q > i { q - 1 } else { q };
+        if let Unit::Node { e, .. } = &mut seq[at] {
+            *e = vi;
+        }
+        let (lo, hi) = (i.min(at), (i + 1).max(at + 1));
         for (p, u) in seq.iter().enumerate().take(hi).skip(lo) {
             pos[node(u)] = p;
         }

@@ -320,7 +320,8 @@ fn the_lower_bound_is_the_spanning_tree_of_the_entry_points() {
 /// The reference oscillator's plans as the report gives them: tool-up
 /// travel, the nearest-neighbour tour across parts before the moves, and
 /// the lower bound, mm; on one sheet and on six copies side by side (the
-/// tour part by part wins on both; see the nested panel below for the
+/// tour part by part wins on both under the laser profile, the tour across
+/// parts with holding tabs; see the nested panel below for more of the
 /// tour across parts).
 /// A job's travel, nearest-neighbour travel and lower bound are `want` to
 /// 0.001 mm, and no item is cut after an outline around it.
@@ -365,7 +366,7 @@ fn the_reference_plans_travel_what_the_report_says() {
         ("laser", 6, [3900.786, 4585.943, 1509.905]),
         // Scores and marks before any cut.
         ("blade", 1, [842.101, 1040.401, 294.295]),
-        ("tabbed", 1, [611.068, 733.148, 408.751]),
+        ("tabbed", 1, [603.667, 733.148, 408.751]),
     ] {
         let refs: Vec<&Sheet> = copies.iter().take(n).collect();
         let prof = if profile == "tabbed" {
@@ -493,7 +494,7 @@ fn the_reported_travel_is_the_travel_of_the_paths_as_ordered() {
 }
 
 /// Copies nested on one sheet as `cutfold panel` places them (turned and
-/// interlocked): the tour across parts is the shorter there (1,808.17 mm
+/// interlocked): the tour across parts is the shorter there (1,796.79 mm
 /// against 1,943.74 mm per part for three), and its figures are pinned.
 #[test]
 fn a_nested_panel_takes_the_tour_across_parts() {
@@ -505,8 +506,8 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // paths, so the joined tour's moves reach past its 500th path (the
     // reversal cap limits a reversal's length, not where it starts).
     for (n, stock, want) in [
-        (3, (300.0, 300.0), [1808.174, 2084.122, 748.973]),
-        (8, (600.0, 400.0), [5163.808, 5902.752, 1984.111]),
+        (3, (300.0, 300.0), [1796.786, 2084.122, 748.973]),
+        (8, (600.0, 400.0), [5130.188, 5902.752, 1984.111]),
     ] {
         let panel =
             crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
