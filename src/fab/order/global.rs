@@ -116,11 +116,12 @@ impl Planner<'_> {
                 .collect();
         }
         // A closed path can be entered at any vertex: its candidate places
-        // are near any of them, not only near where it is entered now.
+        // are near any of them, not only near where it is entered now (a
+        // path of one vertex has no choice; Or-opt moves it).
         let mut wide: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
         for (o, r) in reps.iter().enumerate() {
             let nd = &self.nodes[r.1];
-            if !nd.closed || nd.pts.len() < 3 {
+            if !nd.closed || nd.pts.len() < 2 {
                 continue;
             }
             let mut w: Vec<usize> = nd

@@ -507,7 +507,7 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // reversal cap limits a reversal's length, not where it starts).
     for (n, stock, want) in [
         (3, (300.0, 300.0), [1796.786, 2084.122, 748.973]),
-        (8, (600.0, 400.0), [5130.188, 5902.752, 1984.111]),
+        (8, (600.0, 400.0), [5134.234, 5902.752, 1984.111]),
     ] {
         let panel =
             crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
