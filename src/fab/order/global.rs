@@ -307,7 +307,7 @@ impl Planner<'_> {
         for &v in near {
             let p = pos[v];
             for q in [p, p + 1] {
-                if q == i || q == i + 1 || q > seq.len() {
+                if q == i || q == i + 1 {
                     continue;
                 }
                 let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
