@@ -234,9 +234,8 @@ impl Planner<'_> {
     ) -> bool {
         let end = End { via: &[], to: None };
         let last = i + len - 1;
-        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
         let (ei, xl) = (self.entry(&seq[i]), self.exit(&seq[last]));
-        let gain = x.distance(ei) + self.succ(seq, last, xl, &end) - self.succ(seq, last, x, &end);
+        let gain = self.removal_gain(seq, i, last, head);
         if gain <= GAIN_MM {
             return false;
         }
@@ -260,24 +259,49 @@ impl Planner<'_> {
         let Some((_, q, rev)) = best else {
             return false;
         };
-        // Rotate the run into place within the slice.
+        Self::place_run(seq, pos, (i, last), q, node, |run| {
+            if rev {
+                run.reverse();
+                for u in run {
+                    self.flip(u);
+                }
+            }
+        });
+        true
+    }
+
+    /// Travel saved by taking seq[i..=last] out of the joined tour (the
+    /// legs into and out of it, less the leg that replaces them), mm.
+    fn removal_gain(&self, seq: &[Unit], i: usize, last: usize, head: Point) -> f64 {
+        let end = End { via: &[], to: None };
+        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+        let (ei, xl) = (self.entry(&seq[i]), self.exit(&seq[last]));
+        x.distance(ei) + self.succ(seq, last, xl, &end) - self.succ(seq, last, x, &end)
+    }
+
+    /// Moves the run seq[i..=last] to before position `q` (outside the
+    /// run), lets `fix` change it in its new place (reverse it, pick its
+    /// entry), and renumbers `pos` over the stretch that moved.
+    fn place_run(
+        seq: &mut [Unit],
+        pos: &mut [usize],
+        (i, last): (usize, usize),
+        q: usize,
+        node: &dyn Fn(&Unit) -> usize,
+        fix: impl FnOnce(&mut [Unit]),
+    ) {
+        let len = last + 1 - i;
         if q > last {
             seq[i..q].rotate_left(len);
         } else {
             seq[q..=last].rotate_right(len);
         }
         let at = if q > last { q - len } else { q };
-        if rev {
-            seq[at..at + len].reverse();
-            for u in &mut seq[at..at + len] {
-                self.flip(u);
-            }
-        }
+        fix(&mut seq[at..at + len]);
         let (lo, hi) = (i.min(at), (last + 1).max(at + len));
         for (p, u) in seq.iter().enumerate().take(hi).skip(lo) {
             pos[node(u)] = p;
         }
-        true
     }
 
     /// Tries to move the closed path at seq[i] between two paths near any
@@ -295,11 +319,8 @@ impl Planner<'_> {
         node: &dyn Fn(&Unit) -> usize,
     ) -> bool {
         let end = End { via: &[], to: None };
-        let k = node(&seq[i]);
-        let pts = &self.nodes[k].pts;
-        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
-        let e = self.entry(&seq[i]);
-        let gain = x.distance(e) + self.succ(seq, i, e, &end) - self.succ(seq, i, x, &end);
+        let pts = &self.nodes[node(&seq[i])].pts;
+        let gain = self.removal_gain(seq, i, i, head);
         if gain <= GAIN_MM {
             return false;
         }
@@ -333,19 +354,11 @@ impl Planner<'_> {
         let Some((_, q, vi)) = best else {
             return false;
         };
-        if q > i {
-            seq[i..q].rotate_left(1);
-        } else {
-            seq[q..=i].rotate_right(1);
-        }
-        let at = if q > i { q - 1 } else { q };
-        if let Unit::Node { e, .. } = &mut seq[at] {
-            *e = vi;
-        }
-        let (lo, hi) = (i.min(at), (i + 1).max(at + 1));
-        for (p, u) in seq.iter().enumerate().take(hi).skip(lo) {
-            pos[node(u)] = p;
-        }
+        Self::place_run(seq, pos, (i, i), q, node, |run| {
+            if let Unit::Node { e, .. } = &mut run[0] {
+                *e = vi;
+            }
+        });
         true
     }
 
