@@ -504,7 +504,7 @@ pub struct Row {
 
 /// Points evaluated per chunk of a streamed sweep: the chunk is spread over
 /// the cores, then handed on in order (memory stays at one chunk).
-pub const SWEEP_CHUNK: usize = 1 << 16;
+pub const SWEEP_CHUNK: usize = 1 << 15;
 
 /// Runs a 1-D or 2-D sweep; `progress` is called with the number of points
 /// done, now and then. Holds every row: for large sweeps use
@@ -532,14 +532,15 @@ pub fn check_sweep(study: &Study, vary: &[Vary]) -> Result<(), Error> {
 
 /// Runs a 1-D or 2-D sweep and hands the rows to `sink` in order, a chunk
 /// of at most [`SWEEP_CHUNK`] rows at a time, as they are computed. Each
-/// chunk's points are evaluated on all cores (rayon); the rows and their
-/// order do not depend on the threads. Stops at the first error in point
-/// order (or the first the sink returns).
+/// chunk's points are evaluated on all cores (rayon) while `sink` takes
+/// the chunk before; the rows and their order do not depend on the
+/// threads. Stops at the first error in point order (or the first the
+/// sink returns): no chunk after it reaches the sink.
 pub fn sweep_chunks(
     study: &Study,
     vary: &[Vary],
     progress: &dyn Fn(usize),
-    sink: &mut dyn FnMut(&[Row]) -> Result<(), Error>,
+    sink: &mut (dyn FnMut(&[Row]) -> Result<(), Error> + Send),
 ) -> Result<(), Error> {
     use rayon::prelude::*;
     let dims: Vec<usize> = vary.iter().map(Vary::count).collect();
@@ -569,17 +570,28 @@ pub fn sweep_chunks(
         let p = study.evaluate(&pairs, false)?;
         Ok(row(values, p.outcome()))
     };
-    let mut done = 0;
-    while done < total {
-        let end = (done + SWEEP_CHUNK).min(total);
-        let results: Vec<Result<Row, Error>> = (done..end)
+    let chunk = |from: usize| -> Result<Vec<Row>, Error> {
+        let end = (from + SWEEP_CHUNK).min(total);
+        (from..end)
             .into_par_iter()
             .map_init(|| study.built.inputs.clone(), point)
-            .collect();
-        let rows: Vec<Row> = results.into_iter().collect::<Result<_, _>>()?;
-        sink(&rows)?;
-        done = end;
+            .collect::<Vec<Result<Row, Error>>>()
+            .into_iter()
+            .collect()
+    };
+    // A pipeline of two: the sink writes one chunk while the cores
+    // compute the next (writing alone would leave a core idle). The sink
+    // still sees every chunk in order, and no chunk after an error.
+    let mut ready = chunk(0);
+    let mut done = 0;
+    while done < total {
+        let rows = ready?;
+        let next = done + rows.len();
+        let (computed, sunk) = rayon::join(|| (next < total).then(|| chunk(next)), || sink(&rows));
+        sunk?;
+        done = next;
         progress(done);
+        ready = computed.unwrap_or_else(|| Ok(Vec::new()));
     }
     progress(total);
     Ok(())

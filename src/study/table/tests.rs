@@ -118,3 +118,54 @@ fn every_csv_line_reads_as_the_standard_formatter_writes_it() {
     c.finish().unwrap();
     assert_eq!(String::from_utf8(streamed).unwrap(), want);
 }
+
+/// Chunks reach the sink whole, in point order, one at a time while the
+/// next is computed; a sink error ends the sweep at once.
+#[test]
+fn chunks_arrive_in_order_and_a_sink_error_stops_the_sweep() {
+    use crate::study::{sweep_chunks, SWEEP_CHUNK};
+    let st = Study::new(Source::reference(), Vec::new(), Vec::new()).unwrap();
+    // Two full chunks and a part one.
+    let n = 2 * SWEEP_CHUNK + 100;
+    let step = 0.5 / (n - 1) as f64;
+    let vary = vec![Vary::parse(&format!("supply.current_a=0.5:1:{step}")).unwrap()];
+    let total = vary[0].count();
+    assert!(
+        total > 2 * SWEEP_CHUNK && total <= 3 * SWEEP_CHUNK,
+        "{total}"
+    );
+    let progress = std::sync::Mutex::new(Vec::new());
+    let mut sizes = Vec::new();
+    let mut seen = 0usize;
+    sweep_chunks(
+        &st,
+        &vary,
+        &|d| progress.lock().unwrap().push(d),
+        &mut |rows| {
+            sizes.push(rows.len());
+            for (k, r) in rows.iter().enumerate() {
+                assert_eq!(r.values[0], vary[0].value(seen + k));
+            }
+            seen += rows.len();
+            Ok(())
+        },
+    )
+    .unwrap();
+    assert_eq!(sizes, [SWEEP_CHUNK, SWEEP_CHUNK, total - 2 * SWEEP_CHUNK]);
+    assert_eq!(
+        progress.into_inner().unwrap(),
+        [SWEEP_CHUNK, 2 * SWEEP_CHUNK, total, total]
+    );
+    // The sink refuses the first chunk: it is not called again.
+    let mut calls = 0;
+    let err = sweep_chunks(&st, &vary, &|_| {}, &mut |_| {
+        calls += 1;
+        Err(crate::error::Error::Write {
+            path: "t.csv".into(),
+            source: std::io::Error::other("disk full"),
+        })
+    })
+    .unwrap_err();
+    assert_eq!(calls, 1);
+    assert!(err.to_string().contains("disk full"), "{err}");
+}
