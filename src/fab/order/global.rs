@@ -29,7 +29,49 @@ const MAX_REVERSAL: usize = 1000;
 /// Neighbours per vertex of a closed path where it may be moved to.
 const WIDE: usize = 3;
 /// Improvement rounds over the joined tour at most.
-const GLOBAL_ROUNDS: usize = 3;
+const GLOBAL_ROUNDS: usize = 5;
+
+/// Which paths a round of the joined search looks at ("don't look
+/// bits"): the first round looks at every path; each later one only at
+/// the paths next to a leg that a move since the round before began
+/// changed. A path whose legs did not change found no move last time and
+/// seldom finds one now, so later rounds cost what changed rather than
+/// the whole tour: on 200 copies the search runs 28 % fewer instructions
+/// for 0.07 % more travel, and the rounds stop once nothing is awake.
+pub(super) struct Awake {
+    /// By node: looked at in this round.
+    pub(super) now: Vec<bool>,
+    /// By node: to be looked at in the next round.
+    pub(super) next: Vec<bool>,
+}
+
+impl Awake {
+    /// Every one of `nodes` paths awake for the first round.
+    pub(super) fn all(nodes: usize) -> Awake {
+        Awake {
+            now: vec![true; nodes],
+            next: vec![false; nodes],
+        }
+    }
+
+    /// Wakes the two paths of the leg into position `p` of `seq` (the
+    /// paths at `p - 1` and `p`, those that exist) for the rest of this
+    /// round and the next.
+    pub(super) fn wake(&mut self, seq: &[Unit], p: usize, node: &dyn Fn(&Unit) -> usize) {
+        for u in &seq[p.saturating_sub(1)..(p + 1).min(seq.len())] {
+            let k = node(u);
+            self.now[k] = true;
+            self.next[k] = true;
+        }
+    }
+
+    /// Starts the next round; returns whether any path is awake in it.
+    pub(super) fn turn(&mut self) -> bool {
+        std::mem::swap(&mut self.now, &mut self.next);
+        self.next.fill(false);
+        self.now.contains(&true)
+    }
+}
 
 /// The precedence pairs of the tour's nodes.
 pub(super) struct Prec {
@@ -138,10 +180,17 @@ impl Planner<'_> {
         for (p, u) in seq.iter().enumerate() {
             pos[node(u)] = p;
         }
-        for _ in 0..GLOBAL_ROUNDS {
+        let mut awake = Awake::all(self.nodes.len());
+        for round in 0..GLOBAL_ROUNDS {
+            if round > 0 && !awake.turn() {
+                break;
+            }
             let mut improved = false;
             // 2-opt: reverse seq[i..=j] (j == i flips one open path).
             for i in 0..n {
+                if !(awake.now[node(&seq[i])] || i > 0 && awake.now[node(&seq[i - 1])]) {
+                    continue;
+                }
                 let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
                 let ei = self.entry(&seq[i]);
                 let mut cands: Vec<usize> = nbrs[node(&seq[i])]
@@ -166,6 +215,8 @@ impl Planner<'_> {
                             self.flip(&mut seq[p]);
                             pos[node(&seq[p])] = p;
                         }
+                        awake.wake(seq, i, &node);
+                        awake.wake(seq, j + 1, &node);
                         improved = true;
                         break;
                     }
@@ -175,7 +226,12 @@ impl Planner<'_> {
             for len in 1..=OR_RUN.min(n - 1) {
                 let mut i = 0;
                 while i + len <= n {
-                    if self.or_move_joined(seq, &mut pos, &nbrs, i, len, head, prec, &node) {
+                    let look = awake.now[node(&seq[i])] || awake.now[node(&seq[i + len - 1])];
+                    if look
+                        && self.or_move_joined(
+                            seq, &mut pos, &mut awake, &nbrs, i, len, head, prec, &node,
+                        )
+                    {
                         improved = true;
                     } else {
                         i += 1;
@@ -185,8 +241,9 @@ impl Planner<'_> {
             // A closed path moved whole, entered at its best vertex there.
             for i in 0..n {
                 let k = node(&seq[i]);
-                if !wide[k].is_empty()
-                    && self.move_closed(seq, &mut pos, &wide[k], i, head, prec, &node)
+                if awake.now[k]
+                    && !wide[k].is_empty()
+                    && self.move_closed(seq, &mut pos, &mut awake, &wide[k], i, head, prec, &node)
                 {
                     improved = true;
                 }
@@ -225,6 +282,7 @@ impl Planner<'_> {
         &self,
         seq: &mut [Unit],
         pos: &mut [usize],
+        awake: &mut Awake,
         nbrs: &[Vec<usize>],
         i: usize,
         len: usize,
@@ -259,7 +317,7 @@ impl Planner<'_> {
         let Some((_, q, rev)) = best else {
             return false;
         };
-        Self::place_run(seq, pos, (i, last), q, node, |run| {
+        Self::place_run(seq, pos, awake, (i, last), q, node, |run| {
             if rev {
                 run.reverse();
                 for u in run {
@@ -281,10 +339,14 @@ impl Planner<'_> {
 
     /// Moves the run seq[i..=last] to before position `q` (outside the
     /// run), lets `fix` change it in its new place (reverse it, pick its
-    /// entry), and renumbers `pos` over the stretch that moved.
-    fn place_run(
+    /// entry), renumbers `pos` over the stretch that moved, and wakes the
+    /// paths at the legs that changed (both ends of the run in its new
+    /// place, and the two paths it left).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn place_run(
         seq: &mut [Unit],
         pos: &mut [usize],
+        awake: &mut Awake,
         (i, last): (usize, usize),
         q: usize,
         node: &dyn Fn(&Unit) -> usize,
@@ -302,6 +364,11 @@ impl Planner<'_> {
         for (p, u) in seq.iter().enumerate().take(hi).skip(lo) {
             pos[node(u)] = p;
         }
+        awake.wake(seq, at, node);
+        awake.wake(seq, at + len, node);
+        // Where the run was: the leg that closed the gap now leads into
+        // `i` (forward move) or `last + 1` (backward move).
+        awake.wake(seq, if q > last { i } else { last + 1 }, node);
     }
 
     /// Tries to move the closed path at seq[i] between two paths near any
@@ -312,6 +379,7 @@ impl Planner<'_> {
         &self,
         seq: &mut [Unit],
         pos: &mut [usize],
+        awake: &mut Awake,
         near: &[usize],
         i: usize,
         head: Point,
@@ -354,7 +422,7 @@ impl Planner<'_> {
         let Some((_, q, vi)) = best else {
             return false;
         };
-        Self::place_run(seq, pos, (i, i), q, node, |run| {
+        Self::place_run(seq, pos, awake, (i, i), q, node, |run| {
             if let Unit::Node { e, .. } = &mut run[0] {
                 *e = vi;
             }

@@ -366,7 +366,7 @@ fn the_reference_plans_travel_what_the_report_says() {
         ("laser", 6, [3900.786, 4585.943, 1509.905]),
         // Scores and marks before any cut.
         ("blade", 1, [842.101, 1040.401, 294.295]),
-        ("tabbed", 1, [603.667, 733.148, 408.751]),
+        ("tabbed", 1, [603.679, 733.148, 408.751]),
     ] {
         let refs: Vec<&Sheet> = copies.iter().take(n).collect();
         let prof = if profile == "tabbed" {
@@ -494,7 +494,7 @@ fn the_reported_travel_is_the_travel_of_the_paths_as_ordered() {
 }
 
 /// Copies nested on one sheet as `cutfold panel` places them (turned and
-/// interlocked): the tour across parts is the shorter there (1,796.79 mm
+/// interlocked): the tour across parts is the shorter there (1,796.17 mm
 /// against 1,943.74 mm per part for three), and its figures are pinned.
 #[test]
 fn a_nested_panel_takes_the_tour_across_parts() {
@@ -506,8 +506,8 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // paths, so the joined tour's moves reach past its 500th path (the
     // reversal cap limits a reversal's length, not where it starts).
     for (n, stock, want) in [
-        (3, (300.0, 300.0), [1796.786, 2084.122, 748.973]),
-        (8, (600.0, 400.0), [5134.234, 5902.752, 1984.111]),
+        (3, (300.0, 300.0), [1796.172, 2084.122, 748.973]),
+        (8, (600.0, 400.0), [5140.735, 5902.752, 1984.111]),
     ] {
         let panel =
             crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
@@ -608,4 +608,80 @@ fn of_two_equally_near_corners_the_first_is_entered() {
     assert_eq!(o.items[0].path.start(), Point::ZERO);
     let want = Point::new(5.0, -10.0).distance(Point::ZERO);
     assert!((o.travel_mm - want).abs() < 1e-9, "{}", o.travel_mm);
+}
+
+/// The joined search's don't-look bits: a leg wakes the two paths it
+/// joins, for the rest of the round and the next; a new round looks only
+/// at what the round before woke.
+#[test]
+fn a_changed_leg_wakes_its_two_paths_for_the_next_round() {
+    use super::global::Awake;
+    let seq: Vec<Unit> = (0..4).map(|node| Unit::Node { node, e: 0 }).collect();
+    let node = |u: &Unit| match *u {
+        Unit::Node { node, .. } => node,
+        Unit::Block { .. } => unreachable!(),
+    };
+    let mut a = Awake::all(4);
+    assert_eq!(a.now, [true; 4]);
+    // Nothing woke in the first round: the next has nothing to look at.
+    assert!(!a.turn());
+    assert_eq!(a.now, [false; 4]);
+    // The leg from the head into position 0, the one into 2, and the
+    // free end after the last path.
+    a.wake(&seq, 0, &node);
+    assert_eq!(a.now, [true, false, false, false]);
+    a.wake(&seq, 2, &node);
+    a.wake(&seq, 4, &node);
+    assert_eq!(a.now, [true, true, true, true]);
+    assert_eq!(a.next, [true, true, true, true]);
+    assert!(a.turn());
+    assert_eq!(a.next, [false; 4]);
+    let mut b = Awake::all(4);
+    b.turn();
+    b.wake(&seq, 3, &node);
+    assert!(b.turn());
+    assert_eq!(b.now, [false, false, true, true]);
+}
+
+/// A run moved along the joined tour lands where asked and wakes the
+/// paths of the three legs that changed: into and out of its new place,
+/// and the one that closes the gap it left; no other path.
+#[test]
+fn a_moved_run_wakes_the_paths_of_the_legs_it_changed() {
+    use super::global::Awake;
+    let node = |u: &Unit| match *u {
+        Unit::Node { node, .. } => node,
+        Unit::Block { .. } => unreachable!(),
+    };
+    // (run, before position, order after, woken)
+    for (run, q, order, woken) in [
+        // Forward: 1, 2 go before 8.
+        (
+            (1, 2),
+            8,
+            [0, 3, 4, 5, 6, 7, 1, 2, 8, 9],
+            vec![0, 1, 2, 3, 7, 8],
+        ),
+        // Backward: 6, 7 go before 2.
+        (
+            (6, 7),
+            2,
+            [0, 1, 6, 7, 2, 3, 4, 5, 8, 9],
+            vec![1, 2, 5, 6, 7, 8],
+        ),
+    ] {
+        let mut seq: Vec<Unit> = (0..10).map(|node| Unit::Node { node, e: 0 }).collect();
+        let mut pos: Vec<usize> = (0..10).collect();
+        let mut a = Awake::all(10);
+        a.turn();
+        Planner::place_run(&mut seq, &mut pos, &mut a, run, q, &node, |_| {});
+        let got: Vec<usize> = seq.iter().map(node).collect();
+        assert_eq!(got, order, "{run:?} to {q}");
+        for (p, &k) in got.iter().enumerate() {
+            assert_eq!(pos[k], p, "{run:?} to {q}: position of {k}");
+        }
+        let awake: Vec<usize> = (0..10).filter(|&k| a.now[k]).collect();
+        assert_eq!(awake, woken, "{run:?} to {q}");
+        assert_eq!(a.next, a.now);
+    }
 }
