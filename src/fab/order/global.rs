@@ -5,7 +5,8 @@
 //! then its outline. That is one valid scheme, not the only one: the head
 //! may cut the contents of the next part before the outline of this one,
 //! as long as every item still runs before every outline that holds it.
-//! This pass runs Or-opt (runs of up to [`OR_RUN`] paths, either way) and
+//! This pass runs Or-opt (runs of up to [`JOINED_RUN`] paths, either way,
+//! a part's contents with its outline as it runs) and
 //! 2-opt moves (reversals of up to [`MAX_REVERSAL`] paths) drawn from
 //! neighbour lists over the joined tour, moves a closed path whole to
 //! where any of its vertices is near (entered at the vertex that suits
@@ -16,7 +17,7 @@
 
 use super::grid::Grid;
 use super::tour::Planner;
-use super::{Container, End, Node, Unit, GAIN_MM, OR_RUN};
+use super::{Container, End, Node, Unit, GAIN_MM};
 use kurbo::Point;
 
 /// Neighbours per path in the search over the joined tour.
@@ -26,6 +27,12 @@ const NEIGHBOURS: usize = 8;
 /// longer ones almost never keep the precedence on a panel (1,000 rather
 /// than 64 takes 0.5 % off the 50-copy panel's travel at no cost in time).
 const MAX_REVERSAL: usize = 1000;
+/// Longest run an Or-opt move over the joined tour carries: twice the
+/// per-part search's, since a run may hold a part's last contents with
+/// its outline (on 200 copies, 16 rather than 8 takes 0.8 % off the
+/// travel for 25 % more of the search's instructions; 32 another 0.05 %
+/// for 29 % more).
+const JOINED_RUN: usize = 16;
 /// Neighbours per vertex of a closed path where it may be moved to.
 const WIDE: usize = 3;
 /// Improvement rounds over the joined tour at most.
@@ -77,10 +84,10 @@ impl Awake {
 pub(super) struct Prec {
     /// `later[k]`: nodes of `k`'s phase that must run after node `k` (the
     /// members of every container that holds it, up the tree).
-    later: Vec<Vec<usize>>,
+    pub(super) later: Vec<Vec<usize>>,
     /// `earlier[k]`: nodes of `k`'s phase that must run before node `k`
     /// (for a container member, everything it holds).
-    earlier: Vec<Vec<usize>>,
+    pub(super) earlier: Vec<Vec<usize>>,
 }
 
 impl Prec {
@@ -223,7 +230,7 @@ impl Planner<'_> {
                 }
             }
             // Or-opt: move a run of paths next to a neighbour, either way.
-            for len in 1..=OR_RUN.min(n - 1) {
+            for len in 1..=JOINED_RUN.min(n - 1) {
                 let mut i = 0;
                 while i + len <= n {
                     let look = awake.now[node(&seq[i])] || awake.now[node(&seq[i + len - 1])];
@@ -297,8 +304,7 @@ impl Planner<'_> {
         if gain <= GAIN_MM {
             return false;
         }
-        // A run reversed into place keeps its pairs too: may_move refuses
-        // every run that holds a pair, whichever way it goes in.
+        // A run that holds a pair may go in as it runs, not reversed.
         let near = nbrs[node(&seq[i])]
             .iter()
             .chain(nbrs[node(&seq[last])].iter())
@@ -312,7 +318,7 @@ impl Planner<'_> {
             &end,
             (ei, xl),
             gain,
-            |q, _| self.may_move(seq, pos, i, last, q, prec, node),
+            |q, rev| Self::may_move(seq, pos, (i, last), q, rev, prec, node),
         );
         let Some((_, q, rev)) = best else {
             return false;
@@ -413,7 +419,7 @@ impl Planner<'_> {
                 let Some((cost, vi)) = here else { continue };
                 if gain - cost > GAIN_MM
                     && best.is_none_or(|(c, _, _)| cost < c)
-                    && self.may_move(seq, pos, i, i, q, prec, node)
+                    && Self::may_move(seq, pos, (i, i), q, false, prec, node)
                 {
                     best = Some((cost, q, vi));
                 }
@@ -430,32 +436,31 @@ impl Planner<'_> {
         true
     }
 
-    /// Whether moving the run seq[i..=last] to before position `q` keeps
-    /// every pair it carries across the paths in between. The tour keeps
-    /// every pair at all times, so what a path of the run must precede
-    /// lies after it, and what it must follow lies before it. A run that
-    /// holds both paths of a pair is refused (one of them is inside the
-    /// run, neither past `q` nor before it): moving it whole would keep the
-    /// pair, but such runs are short and the check stays one comparison.
+    /// Whether moving the run seq[i..=last] to before position `q`, the
+    /// way it runs now or reversed (`rev`), keeps every pair. The tour
+    /// keeps every pair at all times, so what a path of the run must
+    /// precede lies after it, and what it must follow lies before it:
+    /// moved forward past seq[last+1..q], none of the former may be there;
+    /// moved back past seq[q..i], none of the latter. A pair with both
+    /// paths in the run (a part's contents and its outline) keeps its
+    /// order when the run goes in as it runs, and breaks when reversed.
     #[allow(clippy::too_many_arguments)]
-    fn may_move(
-        &self,
+    pub(super) fn may_move(
         seq: &[Unit],
         pos: &[usize],
-        i: usize,
-        last: usize,
+        (i, last): (usize, usize),
         q: usize,
+        rev: bool,
         prec: &Prec,
         node: &dyn Fn(&Unit) -> usize,
     ) -> bool {
+        let inside = |m: usize| !rev && (i..=last).contains(&pos[m]);
         seq[i..=last].iter().all(|u| {
             let k = node(u);
             if q > last {
-                // Forward past seq[last+1..q]: nothing it must precede there.
-                prec.later[k].iter().all(|&m| pos[m] >= q)
+                prec.later[k].iter().all(|&m| pos[m] >= q || inside(m))
             } else {
-                // Back past seq[q..i]: nothing it must follow there.
-                prec.earlier[k].iter().all(|&m| pos[m] < q)
+                prec.earlier[k].iter().all(|&m| pos[m] < q || inside(m))
             }
         })
     }

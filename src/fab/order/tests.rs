@@ -366,7 +366,7 @@ fn the_reference_plans_travel_what_the_report_says() {
         ("laser", 6, [3900.786, 4585.943, 1509.905]),
         // Scores and marks before any cut.
         ("blade", 1, [842.101, 1040.401, 294.295]),
-        ("tabbed", 1, [603.679, 733.148, 408.751]),
+        ("tabbed", 1, [609.234, 733.148, 408.751]),
     ] {
         let refs: Vec<&Sheet> = copies.iter().take(n).collect();
         let prof = if profile == "tabbed" {
@@ -494,7 +494,7 @@ fn the_reported_travel_is_the_travel_of_the_paths_as_ordered() {
 }
 
 /// Copies nested on one sheet as `cutfold panel` places them (turned and
-/// interlocked): the tour across parts is the shorter there (1,796.17 mm
+/// interlocked): the tour across parts is the shorter there (1,788.92 mm
 /// against 1,943.74 mm per part for three), and its figures are pinned.
 #[test]
 fn a_nested_panel_takes_the_tour_across_parts() {
@@ -506,8 +506,8 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // paths, so the joined tour's moves reach past its 500th path (the
     // reversal cap limits a reversal's length, not where it starts).
     for (n, stock, want) in [
-        (3, (300.0, 300.0), [1796.172, 2084.122, 748.973]),
-        (8, (600.0, 400.0), [5140.735, 5902.752, 1984.111]),
+        (3, (300.0, 300.0), [1788.920, 2084.122, 748.973]),
+        (8, (600.0, 400.0), [5126.896, 5902.752, 1984.111]),
     ] {
         let panel =
             crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
@@ -684,4 +684,44 @@ fn a_moved_run_wakes_the_paths_of_the_legs_it_changed() {
         assert_eq!(awake, woken, "{run:?} to {q}");
         assert_eq!(a.next, a.now);
     }
+}
+
+/// A run carried along the joined tour keeps the precedence: a path may
+/// not pass what it must precede (or follow); a run holding a part's
+/// contents and its outline may go anywhere as it runs, never reversed.
+#[test]
+fn a_run_holding_a_pair_moves_whole_only_the_way_it_runs() {
+    use super::global::Prec;
+    let seq: Vec<Unit> = (0..6).map(|node| Unit::Node { node, e: 0 }).collect();
+    let pos: Vec<usize> = (0..6).collect();
+    let node = |u: &Unit| match *u {
+        Unit::Node { node, .. } => node,
+        Unit::Block { .. } => unreachable!(),
+    };
+    // Path 1 (a hole) must run before path 2 (its outline).
+    let mut later = vec![Vec::new(); 6];
+    let mut earlier = vec![Vec::new(); 6];
+    later[1].push(2);
+    earlier[2].push(1);
+    let prec = Prec { later, earlier };
+    let may = |run: (usize, usize), q: usize, rev: bool| {
+        Planner::may_move(&seq, &pos, run, q, rev, &prec, &node)
+    };
+    // The pair whole, forward and back.
+    assert!(may((1, 2), 5, false));
+    assert!(may((1, 2), 0, false));
+    assert!(may((1, 2), 6, false));
+    assert!(!may((1, 2), 5, true));
+    assert!(!may((1, 2), 0, true));
+    // One of the pair past the other.
+    assert!(!may((1, 1), 5, false));
+    assert!(!may((0, 1), 4, false));
+    assert!(!may((2, 2), 0, false));
+    assert!(!may((2, 3), 1, false));
+    // Past it but not over it: the hole back, the outline on.
+    assert!(may((1, 1), 0, false));
+    assert!(may((2, 2), 5, true));
+    // Paths outside the pair go anywhere, either way.
+    assert!(may((4, 5), 0, true));
+    assert!(may((3, 3), 0, false));
 }
