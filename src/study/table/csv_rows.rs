@@ -2,7 +2,6 @@
 
 use super::number::num;
 use crate::study::{Row, Vary};
-use std::fmt::Write as _;
 use std::io::Write;
 
 /// The CSV header line of a sweep.
@@ -16,30 +15,36 @@ pub(super) fn csv_header(vary: &[Vary]) -> String {
     s
 }
 
-/// The last number written in each column, as text: a sweep repeats many
-/// (the threshold at every point of a current sweep, the reset margin
-/// past the stall), and copying the text is cheaper than formatting the
-/// number again. Keyed by the bits, so the bytes are the same either way.
+/// The last number written in each column, where its text lies in the
+/// table: a sweep repeats many (the threshold at every point of a current
+/// sweep, the reset margin past the stall), and copying the text is
+/// cheaper than formatting the number again. Keyed by the bits, so the
+/// bytes are the same either way. One `Repeats` serves one string: the
+/// places are byte ranges of it.
 #[derive(Default)]
 pub(super) struct Repeats {
-    last: Vec<(u64, String)>,
+    /// By column: the number's bits and its text's range in the string.
+    last: Vec<Option<(u64, std::ops::Range<usize>)>>,
 }
 
 impl Repeats {
     fn num(&mut self, s: &mut String, col: usize, v: f64) {
         if self.last.len() <= col {
-            self.last.resize_with(col + 1, || (0, String::new()));
+            self.last.resize(col + 1, None);
         }
-        let (bits, text) = &mut self.last[col];
-        if *bits == v.to_bits() && !text.is_empty() {
-            s.push_str(text);
-            return;
+        let bits = v.to_bits();
+        if let Some((b, at)) = &self.last[col] {
+            if *b == bits {
+                let at = at.clone();
+                let start = s.len();
+                s.extend_from_within(at);
+                self.last[col] = Some((bits, start..s.len()));
+                return;
+            }
         }
         let start = s.len();
         num(s, v);
-        *bits = v.to_bits();
-        text.clear();
-        text.push_str(&s[start..]);
+        self.last[col] = Some((bits, start..s.len()));
     }
 
     fn opt(&mut self, s: &mut String, col: usize, v: Option<f64>) {
@@ -56,10 +61,14 @@ pub(super) fn csv_row(s: &mut String, r: &Row, rep: &mut Repeats) {
         rep.num(s, col, *v);
         s.push(',');
     }
+    // Pushed rather than written with `write!`: the formatter's machinery
+    // costs more than the text (the same bytes as `{}`).
     rep.opt(s, n, r.t_osc_s);
-    let _ = write!(s, ",{},", r.oscillates);
+    s.push_str(if r.oscillates { ",true," } else { ",false," });
     rep.opt(s, n + 1, r.i_min_a);
-    let _ = write!(s, ",{},", r.limit.unwrap_or(""));
+    s.push(',');
+    s.push_str(r.limit.unwrap_or(""));
+    s.push(',');
     rep.opt(s, n + 2, r.t_osc_eq2_s);
     s.push(',');
     rep.opt(s, n + 3, r.t_osc_leftover_s);

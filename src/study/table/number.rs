@@ -43,7 +43,9 @@ pub(super) fn num(s: &mut String, v: f64) {
     }
     let mut b = ryu::Buffer::new();
     let r = b.format_finite(v);
-    let Some(e) = r.find('e') else {
+    // A byte scan: `str::find` with a char pattern sets up a searcher that
+    // costs more than these 20-odd bytes.
+    let Some(e) = r.bytes().position(|b| b == b'e') else {
         s.push_str(r.strip_suffix(".0").unwrap_or(r));
         return;
     };
