@@ -505,9 +505,12 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // Three copies on 300 × 300 mm, and eight on 600 × 400 mm: 1,184
     // paths, so the joined tour's moves reach past its 500th path (the
     // reversal cap limits a reversal's length, not where it starts).
+    // Twenty-four (3,552 paths) take the search into rounds where only
+    // the paths by a changed leg are looked at.
     for (n, stock, want) in [
         (3, (300.0, 300.0), [1788.920, 2084.122, 748.973]),
         (8, (600.0, 400.0), [5126.896, 5902.752, 1984.111]),
+        (24, (1000.0, 600.0), [14445.326, 16458.872, 5941.414]),
     ] {
         let panel =
             crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
