@@ -33,7 +33,9 @@
 //! run before it has run; then Or-opt and 2-opt over the joined tour that
 //! check the precedence pairs a move carries across each other
 //! (`global`). The two tours and the lower bound are built on the cores at
-//! once; the per-part tour is kept unless the joined one is shorter. The
+//! once; the per-part tour is kept unless the joined one is shorter, and
+//! a kept per-part tour then gets the moves over the joined tour too
+//! (they take only gains; one oscillator: 567.4 to 556.8 mm). The
 //! joined nearest-neighbour tour, before its moves, is the report's
 //! baseline (`greedy_mm`).
 //!
@@ -478,7 +480,29 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
     let (chosen, travel_mm) = if joint_mm < part.1 - GAIN_MM {
         (as_pairs(&joint), joint_mm)
     } else {
-        (as_pairs(&part.0), part.1)
+        // The per-part tour won: the moves across parts may still shorten
+        // it (they take only gains, so it cannot get longer). Phase by
+        // phase, as the joined tour: the per-part tour runs its phases in
+        // turn.
+        let phase = |u: &Unit| match *u {
+            Unit::Node { node, .. } => nodes[node].phase,
+            Unit::Block { .. } => unreachable!("a whole tour holds paths only"),
+        };
+        let mut seq = part.0;
+        let mut head = start;
+        let mut from = 0;
+        while from < seq.len() {
+            let ph = phase(&seq[from]);
+            let to = seq[from..]
+                .iter()
+                .position(|u| phase(u) != ph)
+                .map_or(seq.len(), |k| from + k);
+            planner.improve_joined(&mut seq[from..to], head, &prec);
+            head = planner.exit(&seq[to - 1]);
+            from = to;
+        }
+        let t = planner.travel(&seq, start);
+        (as_pairs(&seq), t)
     };
     let precedence_violations = precedence::violations(&nodes, &conts, &chosen);
     // Orient the paths once, in the chosen order.

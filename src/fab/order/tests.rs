@@ -320,9 +320,9 @@ fn the_lower_bound_is_the_spanning_tree_of_the_entry_points() {
 /// The reference oscillator's plans as the report gives them: tool-up
 /// travel, the nearest-neighbour tour across parts before the moves, and
 /// the lower bound, mm; on one sheet and on six copies side by side (the
-/// tour part by part wins on both under the laser profile, the tour across
-/// parts with holding tabs; see the nested panel below for more of the
-/// tour across parts).
+/// tour part by part wins on both under the laser profile, then shortened
+/// by the moves across parts; the tour across parts wins with holding
+/// tabs; see the nested panel below for more of the tour across parts).
 /// A job's travel, nearest-neighbour travel and lower bound are `want` to
 /// 0.001 mm, and no item is cut after an outline around it.
 fn assert_travel(s: &crate::fab::JobStats, want: [f64; 3], what: &str) {
@@ -362,8 +362,8 @@ fn the_reference_plans_travel_what_the_report_says() {
     };
     for (profile, n, want) in [
         ("plain", 1, [364.335, 437.930, 114.150]),
-        ("laser", 1, [567.379, 669.998, 255.526]),
-        ("laser", 6, [3900.786, 4585.943, 1509.905]),
+        ("laser", 1, [556.804, 669.998, 255.526]),
+        ("laser", 6, [3742.770, 4585.943, 1509.905]),
         // Scores and marks before any cut.
         ("blade", 1, [842.101, 1040.401, 294.295]),
         ("tabbed", 1, [609.234, 733.148, 408.751]),
