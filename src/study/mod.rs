@@ -503,7 +503,8 @@ pub struct Row {
 }
 
 /// Points evaluated per chunk of a streamed sweep: the chunk is spread over
-/// the cores, then handed on in order (memory stays at one chunk).
+/// the cores, then handed on in order (memory stays at two chunks: one
+/// computed while the one before is written).
 pub const SWEEP_CHUNK: usize = 1 << 15;
 
 /// Runs a 1-D or 2-D sweep; `progress` is called with the number of points
