@@ -43,9 +43,15 @@ pub(super) fn num(s: &mut String, v: f64) {
     }
     let mut b = ryu::Buffer::new();
     let r = b.format_finite(v);
-    // A byte scan: `str::find` with a char pattern sets up a searcher that
-    // costs more than these 20-odd bytes.
-    let Some(e) = r.bytes().position(|b| b == b'e') else {
+    // ryu's exponent, if any, is one of its last five bytes (`e-324` is
+    // the longest): scanned by byte, since `str::find` with a char sets
+    // up a searcher that costs more than the whole number.
+    let tail = r.len().saturating_sub(5);
+    let Some(e) = r.as_bytes()[tail..]
+        .iter()
+        .position(|&b| b == b'e')
+        .map(|k| tail + k)
+    else {
         s.push_str(r.strip_suffix(".0").unwrap_or(r));
         return;
     };
