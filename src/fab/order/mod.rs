@@ -490,16 +490,9 @@ pub fn order(items: Vec<Item>, tabs: &[TabGroup], start: Point, marks_first: boo
         };
         let mut seq = part.0;
         let mut head = start;
-        let mut from = 0;
-        while from < seq.len() {
-            let ph = phase(&seq[from]);
-            let to = seq[from..]
-                .iter()
-                .position(|u| phase(u) != ph)
-                .map_or(seq.len(), |k| from + k);
-            planner.improve_joined(&mut seq[from..to], head, &prec);
-            head = planner.exit(&seq[to - 1]);
-            from = to;
+        for run in seq.chunk_by_mut(|a, b| phase(a) == phase(b)) {
+            planner.improve_joined(run, head, &prec);
+            head = run.last().map_or(head, |u| planner.exit(u));
         }
         let t = planner.travel(&seq, start);
         (as_pairs(&seq), t)
