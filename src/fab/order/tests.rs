@@ -613,6 +613,14 @@ fn of_two_equally_near_corners_the_first_is_entered() {
     assert!((o.travel_mm - want).abs() < 1e-9, "{}", o.travel_mm);
 }
 
+/// The node of a tour unit (the joined tour holds paths only).
+fn node_of(u: &Unit) -> usize {
+    match *u {
+        Unit::Node { node, .. } => node,
+        Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
+    }
+}
+
 /// The joined search's don't-look bits: a leg wakes the two paths it
 /// joins, for the rest of the round and the next; a new round looks only
 /// at what the round before woke.
@@ -620,10 +628,6 @@ fn of_two_equally_near_corners_the_first_is_entered() {
 fn a_changed_leg_wakes_its_two_paths_for_the_next_round() {
     use super::global::Awake;
     let seq: Vec<Unit> = (0..4).map(|node| Unit::Node { node, e: 0 }).collect();
-    let node = |u: &Unit| match *u {
-        Unit::Node { node, .. } => node,
-        Unit::Block { .. } => unreachable!(),
-    };
     let mut a = Awake::all(4);
     assert_eq!(a.now, [true; 4]);
     // Nothing woke in the first round: the next has nothing to look at.
@@ -631,17 +635,17 @@ fn a_changed_leg_wakes_its_two_paths_for_the_next_round() {
     assert_eq!(a.now, [false; 4]);
     // The leg from the head into position 0, the one into 2, and the
     // free end after the last path.
-    a.wake(&seq, 0, &node);
+    a.wake(&seq, 0, &node_of);
     assert_eq!(a.now, [true, false, false, false]);
-    a.wake(&seq, 2, &node);
-    a.wake(&seq, 4, &node);
+    a.wake(&seq, 2, &node_of);
+    a.wake(&seq, 4, &node_of);
     assert_eq!(a.now, [true, true, true, true]);
     assert_eq!(a.next, [true, true, true, true]);
     assert!(a.turn());
     assert_eq!(a.next, [false; 4]);
     let mut b = Awake::all(4);
     b.turn();
-    b.wake(&seq, 3, &node);
+    b.wake(&seq, 3, &node_of);
     assert!(b.turn());
     assert_eq!(b.now, [false, false, true, true]);
 }
@@ -652,10 +656,6 @@ fn a_changed_leg_wakes_its_two_paths_for_the_next_round() {
 #[test]
 fn a_moved_run_wakes_the_paths_of_the_legs_it_changed() {
     use super::global::Awake;
-    let node = |u: &Unit| match *u {
-        Unit::Node { node, .. } => node,
-        Unit::Block { .. } => unreachable!(),
-    };
     // (run, before position, order after, woken)
     for (run, q, order, woken) in [
         // Forward: 1, 2 go before 8.
@@ -677,8 +677,8 @@ fn a_moved_run_wakes_the_paths_of_the_legs_it_changed() {
         let mut pos: Vec<usize> = (0..10).collect();
         let mut a = Awake::all(10);
         a.turn();
-        Planner::place_run(&mut seq, &mut pos, &mut a, run, q, &node, |_| {});
-        let got: Vec<usize> = seq.iter().map(node).collect();
+        Planner::place_run(&mut seq, &mut pos, &mut a, run, q, &node_of, |_| {});
+        let got: Vec<usize> = seq.iter().map(node_of).collect();
         assert_eq!(got, order, "{run:?} to {q}");
         for (p, &k) in got.iter().enumerate() {
             assert_eq!(pos[k], p, "{run:?} to {q}: position of {k}");
@@ -697,10 +697,6 @@ fn a_run_holding_a_pair_moves_whole_only_the_way_it_runs() {
     use super::global::Prec;
     let seq: Vec<Unit> = (0..6).map(|node| Unit::Node { node, e: 0 }).collect();
     let pos: Vec<usize> = (0..6).collect();
-    let node = |u: &Unit| match *u {
-        Unit::Node { node, .. } => node,
-        Unit::Block { .. } => unreachable!(),
-    };
     // Path 1 (a hole) must run before path 2 (its outline).
     let mut later = vec![Vec::new(); 6];
     let mut earlier = vec![Vec::new(); 6];
@@ -708,7 +704,7 @@ fn a_run_holding_a_pair_moves_whole_only_the_way_it_runs() {
     earlier[2].push(1);
     let prec = Prec { later, earlier };
     let may = |run: (usize, usize), q: usize, rev: bool| {
-        Planner::may_move(&seq, &pos, run, q, rev, &prec, &node)
+        Planner::may_move(&seq, &pos, run, q, rev, &prec, &node_of)
     };
     // The pair whole, forward and back.
     assert!(may((1, 2), 5, false));
