@@ -129,9 +129,9 @@ fn each_built_in_profile_plans_the_reference_job_it_describes() {
     // pierce time of each show in these numbers.
     for (name, mm_s, counts) in [
         ("plain", [1057.655, 0.0, 104.0, 57.088], [10, 10]),
-        ("laser", [1244.475, 0.0, 356.103, 70.601], [128, 10]),
-        ("blade", [1165.655, 126.0, 333.518, 205.938], [118, 10]),
-        ("print", [1284.655, 0.0, 104.0, 74.432], [109, 10]),
+        ("laser", [1244.475, 0.0, 356.103, 70.599], [128, 10]),
+        ("blade", [1165.655, 126.0, 333.518, 205.876], [118, 10]),
+        ("print", [1284.655, 0.0, 104.0, 74.395], [109, 10]),
         ("origami-sim", [1057.655, 0.0, 104.0, 57.088], [10, 10]),
     ] {
         let plan = reference_plan(name);

@@ -19,6 +19,8 @@ use super::grid::Grid;
 use super::tour::Planner;
 use super::{Container, End, Node, Unit, GAIN_MM};
 use kurbo::Point;
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
 
 /// Neighbours per path in the search over the joined tour.
 const NEIGHBOURS: usize = 8;
@@ -37,6 +39,17 @@ const JOINED_RUN: usize = 16;
 const WIDE: usize = 3;
 /// Improvement rounds over the joined tour at most.
 const GLOBAL_ROUNDS: usize = 5;
+/// Longest stretch a kick swaps (30 rather than 15 takes 1.3 % off the
+/// 50-copy panel's travel for a third more time; 50 no more).
+const KICK_STRETCH: usize = 30;
+/// One kick per this many paths of the joined tour, up to
+/// [`KICKS_MAX`]. On the 50-copy panel (7,400 paths) a kick every 4
+/// paths takes 2.9 % off the travel, every 2 paths 3.5 %, every path
+/// 4.0 %, two a path 4.5 %, each step doubling the time the kicks take.
+const KICK_EVERY: usize = 2;
+/// Kicks on a large sheet at most, so that the time they take stops
+/// growing with the sheet.
+const KICKS_MAX: usize = 4000;
 
 /// Which paths a round of the joined search looks at ("don't look
 /// bits"): the first round looks at every path; each later one only at
@@ -48,8 +61,11 @@ const GLOBAL_ROUNDS: usize = 5;
 pub(super) struct Awake {
     /// By node: looked at in this round.
     pub(super) now: Vec<bool>,
-    /// By node: to be looked at in the next round.
+    /// By node: to be looked at in the next round (after the rounds:
+    /// waiting in `queue`).
     pub(super) next: Vec<bool>,
+    /// The nodes woken since the round began, each once.
+    pub(super) queue: Vec<usize>,
 }
 
 impl Awake {
@@ -58,6 +74,7 @@ impl Awake {
         Awake {
             now: vec![true; nodes],
             next: vec![false; nodes],
+            queue: Vec::new(),
         }
     }
 
@@ -68,7 +85,10 @@ impl Awake {
         for u in &seq[p.saturating_sub(1)..(p + 1).min(seq.len())] {
             let k = node(u);
             self.now[k] = true;
-            self.next[k] = true;
+            if !self.next[k] {
+                self.next[k] = true;
+                self.queue.push(k);
+            }
         }
     }
 
@@ -76,6 +96,7 @@ impl Awake {
     pub(super) fn turn(&mut self) -> bool {
         std::mem::swap(&mut self.now, &mut self.next);
         self.next.fill(false);
+        self.queue.clear();
         self.now.contains(&true)
     }
 }
@@ -123,36 +144,89 @@ impl Prec {
     }
 }
 
+/// What the search changed since a kick, so that a kick that does not
+/// pay can be taken back: each stretch of the tour as it was before a
+/// move rewrote it, in the order of the moves.
+#[derive(Default)]
+pub(super) struct Undo {
+    /// Whether moves are recorded (only while a kick is on trial).
+    pub(super) on: bool,
+    /// (first position, the stretch as it was).
+    pub(super) saved: Vec<(usize, Vec<Unit>)>,
+}
+
+/// The node of a unit of the joined tour.
+fn node(u: &Unit) -> usize {
+    match *u {
+        Unit::Node { node, .. } => node,
+        Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
+    }
+}
+
+/// The search over one joined tour: the tour, where each path stands in
+/// it, the neighbour lists, and which paths are awake.
+pub(super) struct Search<'s, 'p> {
+    pl: &'s Planner<'p>,
+    prec: &'s Prec,
+    head: Point,
+    pub(super) seq: &'s mut [Unit],
+    /// By node: its position in `seq`.
+    pub(super) pos: Vec<usize>,
+    /// By node: the nearest paths.
+    nbrs: Vec<Vec<usize>>,
+    /// By node of a closed path: the paths near any of its vertices.
+    wide: Vec<Vec<usize>>,
+    awake: Awake,
+    pub(super) undo: Undo,
+}
+
 impl Planner<'_> {
     /// Or-opt and 2-opt over `seq` (nodes only, from `head` to a free end)
-    /// keeping the precedence of `prec`.
+    /// keeping the precedence of `prec`, then kicks ([`kicks_for`]), each
+    /// kept only if the search after it ends shorter.
     pub(super) fn improve_joined(&self, seq: &mut [Unit], head: Point, prec: &Prec) {
-        let n = seq.len();
-        if n < 3 {
+        if seq.len() < 3 {
             return;
         }
-        let end = End { via: &[], to: None };
-        let node = |u: &Unit| match *u {
-            Unit::Node { node, .. } => node,
-            Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
-        };
+        let kicks = kicks_for(seq.len());
+        let mut s = Search::new(self, prec, head, seq);
+        s.rounds();
+        s.kicks(kicks);
+    }
+}
+
+/// Kicks for a joined tour of `n` paths.
+pub(super) fn kicks_for(n: usize) -> usize {
+    (n / KICK_EVERY).min(KICKS_MAX)
+}
+
+impl Planner<'_> {}
+
+impl<'s, 'p> Search<'s, 'p> {
+    pub(super) fn new(
+        pl: &'s Planner<'p>,
+        prec: &'s Prec,
+        head: Point,
+        seq: &'s mut [Unit],
+    ) -> Self {
+        let n = seq.len();
         // A closed path stands where it is entered (an outline's first
         // vertex may be a part's length away), an open one at its middle.
         let reps: Vec<(Point, usize)> = seq
             .iter()
             .map(|u| {
                 let k = node(u);
-                let p = if self.nodes[k].closed {
-                    self.entry(u)
+                let p = if pl.nodes[k].closed {
+                    pl.entry(u)
                 } else {
-                    self.rep(u)
+                    pl.rep(u)
                 };
                 (p, k)
             })
             .collect();
         let k = NEIGHBOURS.min(n - 1);
         // Neighbour lists by node.
-        let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
+        let mut nbrs: Vec<Vec<usize>> = vec![Vec::new(); pl.nodes.len()];
         let mut grid = Grid::new(&reps.iter().map(|r| vec![r.0]).collect::<Vec<_>>());
         for o in 0..reps.len() {
             grid.set(o, true);
@@ -167,9 +241,9 @@ impl Planner<'_> {
         // A closed path can be entered at any vertex: its candidate places
         // are near any of them, not only near where it is entered now (a
         // path of one vertex has no choice; Or-opt moves it).
-        let mut wide: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
+        let mut wide: Vec<Vec<usize>> = vec![Vec::new(); pl.nodes.len()];
         for (o, r) in reps.iter().enumerate() {
-            let nd = &self.nodes[r.1];
+            let nd = &pl.nodes[r.1];
             if !nd.closed || nd.pts.len() < 2 {
                 continue;
             }
@@ -183,62 +257,49 @@ impl Planner<'_> {
             w.dedup();
             wide[r.1] = w;
         }
-        let mut pos: Vec<usize> = vec![usize::MAX; self.nodes.len()];
+        let mut pos: Vec<usize> = vec![usize::MAX; pl.nodes.len()];
         for (p, u) in seq.iter().enumerate() {
             pos[node(u)] = p;
         }
-        let mut awake = Awake::all(self.nodes.len());
+        Search {
+            pl,
+            prec,
+            head,
+            seq,
+            pos,
+            nbrs,
+            wide,
+            awake: Awake::all(pl.nodes.len()),
+            undo: Undo::default(),
+        }
+    }
+
+    /// Rounds over the tour until no move pays: 2-opt, Or-opt, closed
+    /// paths moved whole, entries re-picked.
+    pub(super) fn rounds(&mut self) {
+        let n = self.seq.len();
+        let end = End { via: &[], to: None };
         for round in 0..GLOBAL_ROUNDS {
-            if round > 0 && !awake.turn() {
+            if round > 0 && !self.awake.turn() {
                 break;
             }
             let mut improved = false;
-            // 2-opt: reverse seq[i..=j] (j == i flips one open path).
+            // 2-opt: reverse seq[i..=j].
             for i in 0..n {
-                if !(awake.now[node(&seq[i])] || i > 0 && awake.now[node(&seq[i - 1])]) {
-                    continue;
-                }
-                let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
-                let ei = self.entry(&seq[i]);
-                let mut cands: Vec<usize> = nbrs[node(&seq[i])]
-                    .iter()
-                    .map(|&v| pos[v])
-                    .filter(|&p| p > 0)
-                    .map(|p| p - 1)
-                    .collect();
-                if i > 0 {
-                    cands.extend(nbrs[node(&seq[i - 1])].iter().map(|&v| pos[v]));
-                }
-                for j in cands {
-                    if j <= i || j - i >= MAX_REVERSAL {
-                        continue;
-                    }
-                    let xj = self.exit(&seq[j]);
-                    let old = x.distance(ei) + self.succ(seq, j, xj, &end);
-                    let new = x.distance(xj) + self.succ(seq, j, ei, &end);
-                    if new < old - GAIN_MM && self.may_reverse(seq, &pos, i, j, prec, &node) {
-                        seq[i..=j].reverse();
-                        for p in i..=j {
-                            self.flip(&mut seq[p]);
-                            pos[node(&seq[p])] = p;
-                        }
-                        awake.wake(seq, i, &node);
-                        awake.wake(seq, j + 1, &node);
-                        improved = true;
-                        break;
-                    }
+                let now = &self.awake.now;
+                if (now[node(&self.seq[i])] || i > 0 && now[node(&self.seq[i - 1])])
+                    && self.two_opt(i) > 0.0
+                {
+                    improved = true;
                 }
             }
             // Or-opt: move a run of paths next to a neighbour, either way.
             for len in 1..=JOINED_RUN.min(n - 1) {
                 let mut i = 0;
                 while i + len <= n {
-                    let look = awake.now[node(&seq[i])] || awake.now[node(&seq[i + len - 1])];
-                    if look
-                        && self.or_move_joined(
-                            seq, &mut pos, &mut awake, &nbrs, i, len, head, prec, &node,
-                        )
-                    {
+                    let now = &self.awake.now;
+                    let look = now[node(&self.seq[i])] || now[node(&self.seq[i + len - 1])];
+                    if look && self.or_move(i, len) > 0.0 {
                         improved = true;
                     } else {
                         i += 1;
@@ -247,15 +308,12 @@ impl Planner<'_> {
             }
             // A closed path moved whole, entered at its best vertex there.
             for i in 0..n {
-                let k = node(&seq[i]);
-                if awake.now[k]
-                    && !wide[k].is_empty()
-                    && self.move_closed(seq, &mut pos, &mut awake, &wide[k], i, head, prec, &node)
-                {
+                let k = node(&self.seq[i]);
+                if self.awake.now[k] && self.move_closed(i) > 0.0 {
                     improved = true;
                 }
             }
-            if self.repick(seq, head, &end) {
+            if self.pl.repick(self.seq, self.head, &end) {
                 improved = true;
             }
             if !improved {
@@ -264,85 +322,370 @@ impl Planner<'_> {
         }
     }
 
+    /// Iterated local search: `count` kicks, each swapping two short
+    /// stretches of the tour that lie next to each other (a double
+    /// bridge, which the moves cannot undo in one step), then the moves
+    /// around the legs it changed until none pays. A kick is kept only if
+    /// the tour ends shorter, else taken back, so the travel never grows.
+    /// The kicks are drawn from a fixed seed: the same tour gives the same
+    /// result.
+    pub(super) fn kicks(&mut self, count: usize) {
+        let n = self.seq.len();
+        // Two stretches and at least as much again around them.
+        let stretch = KICK_STRETCH.min(n / 4);
+        if stretch == 0 {
+            return;
+        }
+        self.awake.next.fill(false);
+        self.awake.queue.clear();
+        let mut rng = ChaCha8Rng::seed_from_u64(n as u64);
+        for _ in 0..count {
+            let l1 = rng.random_range(1..=stretch);
+            let l2 = rng.random_range(1..=stretch);
+            let a = rng.random_range(0..=n - l1 - l2);
+            self.undo.on = true;
+            self.undo.saved.clear();
+            if let Some(added) = self.kick(a, l1, l2) {
+                let gain = self.descend();
+                if added - gain >= -GAIN_MM {
+                    self.take_back();
+                }
+            }
+            self.undo.on = false;
+        }
+    }
+
+    /// Swaps seq[a..a+l1] with the `l2` paths after it, unless that
+    /// breaks a pair (nothing of the first stretch may have to precede
+    /// anything of the second), and wakes the paths of the three legs it
+    /// changed. Returns the travel the swap adds, mm (`None`: refused).
+    pub(super) fn kick(&mut self, a: usize, l1: usize, l2: usize) -> Option<f64> {
+        let (b, c) = (a + l1, a + l1 + l2);
+        let (pl, prec, pos, seq) = (self.pl, self.prec, &self.pos, &*self.seq);
+        let keeps = seq[a..b].iter().all(|u| {
+            prec.later[node(u)]
+                .iter()
+                .all(|&m| !(b..c).contains(&pos[m]))
+        });
+        if !keeps {
+            return None;
+        }
+        let x = if a == 0 {
+            self.head
+        } else {
+            pl.exit(&seq[a - 1])
+        };
+        let to_c = |from: Point| seq.get(c).map_or(0.0, |u| from.distance(pl.entry(u)));
+        let (xb, xc) = (pl.exit(&seq[b - 1]), pl.exit(&seq[c - 1]));
+        let (ea, eb) = (pl.entry(&seq[a]), pl.entry(&seq[b]));
+        let old = x.distance(ea) + xb.distance(eb) + to_c(xc);
+        let new = x.distance(eb) + xc.distance(ea) + to_c(xb);
+        self.save(a, c);
+        self.seq[a..c].rotate_left(l1);
+        for p in a..c {
+            self.pos[node(&self.seq[p])] = p;
+        }
+        for p in [a, a + l2, c] {
+            self.awake.wake(self.seq, p, &node);
+        }
+        Some(new - old)
+    }
+
+    /// The moves around every awake path, one path at a time, until none
+    /// is awake; returns the travel they saved, mm.
+    pub(super) fn descend(&mut self) -> f64 {
+        let mut total = 0.0;
+        while let Some(k) = self.awake.queue.pop() {
+            self.awake.next[k] = false;
+            loop {
+                let g = self.improve_at(self.pos[k]);
+                if g <= 0.0 {
+                    break;
+                }
+                total += g;
+            }
+        }
+        total
+    }
+
+    /// The first move that pays at the path in position `p`: a reversal
+    /// starting at either of its legs, a run starting or ending there
+    /// moved, the path moved whole, its entry re-picked. Returns the
+    /// travel saved, mm (0 if none).
+    fn improve_at(&mut self, p: usize) -> f64 {
+        let n = self.seq.len();
+        for i in [p, p + 1] {
+            if i < n {
+                let g = self.two_opt(i);
+                if g > 0.0 {
+                    return g;
+                }
+            }
+        }
+        for len in 1..=JOINED_RUN.min(n - 1) {
+            if p + len <= n {
+                let g = self.or_move(p, len);
+                if g > 0.0 {
+                    return g;
+                }
+            }
+            if len > 1 && p + 1 >= len {
+                let g = self.or_move(p + 1 - len, len);
+                if g > 0.0 {
+                    return g;
+                }
+            }
+        }
+        let g = self.move_closed(p);
+        if g > 0.0 {
+            return g;
+        }
+        self.repick_at(p)
+    }
+
+    /// Records seq[lo..hi] before a move rewrites it (while a kick is on
+    /// trial).
+    fn save(&mut self, lo: usize, hi: usize) {
+        if self.undo.on {
+            self.undo.saved.push((lo, self.seq[lo..hi].to_vec()));
+        }
+    }
+
+    /// Takes back every move since the kick, last first.
+    pub(super) fn take_back(&mut self) {
+        while let Some((lo, run)) = self.undo.saved.pop() {
+            let hi = lo + run.len();
+            self.seq[lo..hi].copy_from_slice(&run);
+            for p in lo..hi {
+                self.pos[node(&self.seq[p])] = p;
+            }
+        }
+    }
+
+    /// The first 2-opt move that pays from the leg into position `i`:
+    /// reverse seq[i..=j] for a `j` whose path's successor is near
+    /// seq[i], or whose path is near seq[i-1]. Returns the travel saved.
+    fn two_opt(&mut self, i: usize) -> f64 {
+        let (pl, seq, pos) = (self.pl, &*self.seq, &self.pos);
+        let end = End { via: &[], to: None };
+        let x = if i == 0 {
+            self.head
+        } else {
+            pl.exit(&seq[i - 1])
+        };
+        let ei = pl.entry(&seq[i]);
+        // Where seq[i]'s neighbours stand, one back (the reversal then
+        // ends before them), and where seq[i-1]'s stand.
+        let from_next = self.nbrs[node(&seq[i])]
+            .iter()
+            .map(|&v| pos[v])
+            .filter(|&p| p > 0)
+            .map(|p| p - 1);
+        let from_prev = match i {
+            0 => &[][..],
+            _ => &self.nbrs[node(&seq[i - 1])][..],
+        };
+        let cands = from_next.chain(from_prev.iter().map(|&v| pos[v]));
+        for j in cands {
+            if j <= i || j - i >= MAX_REVERSAL {
+                continue;
+            }
+            let xj = pl.exit(&seq[j]);
+            let old = x.distance(ei) + pl.succ(seq, j, xj, &end);
+            let new = x.distance(xj) + pl.succ(seq, j, ei, &end);
+            if new < old - GAIN_MM && self.may_reverse(i, j) {
+                self.save(i, j + 1);
+                self.seq[i..=j].reverse();
+                for p in i..=j {
+                    pl.flip(&mut self.seq[p]);
+                    self.pos[node(&self.seq[p])] = p;
+                }
+                self.awake.wake(self.seq, i, &node);
+                self.awake.wake(self.seq, j + 1, &node);
+                return old - new;
+            }
+        }
+        0.0
+    }
+
     /// Whether reversing seq[i..=j] keeps every pair: no two paths of the
     /// span are a pair. The tour keeps every pair at all times, so what a
     /// path of the span must precede lies after it: past `j`, or in the
     /// span.
-    fn may_reverse(
-        &self,
-        seq: &[Unit],
-        pos: &[usize],
-        i: usize,
-        j: usize,
-        prec: &Prec,
-        node: &dyn Fn(&Unit) -> usize,
-    ) -> bool {
-        seq[i..=j]
+    fn may_reverse(&self, i: usize, j: usize) -> bool {
+        self.seq[i..=j]
             .iter()
-            .all(|u| prec.later[node(u)].iter().all(|&m| pos[m] > j))
+            .all(|u| self.prec.later[node(u)].iter().all(|&m| self.pos[m] > j))
     }
 
     /// Tries to move seq[i..i+len] next to a neighbour, keeping the
-    /// precedence; returns whether it moved.
-    #[allow(clippy::too_many_arguments)]
-    fn or_move_joined(
-        &self,
-        seq: &mut [Unit],
-        pos: &mut [usize],
-        awake: &mut Awake,
-        nbrs: &[Vec<usize>],
-        i: usize,
-        len: usize,
-        head: Point,
-        prec: &Prec,
-        node: &dyn Fn(&Unit) -> usize,
-    ) -> bool {
+    /// precedence; returns the travel saved, mm (0 if it did not move).
+    fn or_move(&mut self, i: usize, len: usize) -> f64 {
         let end = End { via: &[], to: None };
+        let (pl, seq, pos, prec) = (self.pl, &*self.seq, &self.pos, self.prec);
         let last = i + len - 1;
-        let (ei, xl) = (self.entry(&seq[i]), self.exit(&seq[last]));
-        let gain = self.removal_gain(seq, i, last, head);
+        let (ei, xl) = (pl.entry(&seq[i]), pl.exit(&seq[last]));
+        let gain = self.removal_gain(i, last);
         if gain <= GAIN_MM {
-            return false;
+            return 0.0;
         }
         // A run that holds a pair may go in as it runs, not reversed.
-        let near = nbrs[node(&seq[i])]
+        let near = self.nbrs[node(&seq[i])]
             .iter()
-            .chain(nbrs[node(&seq[last])].iter())
+            .chain(self.nbrs[node(&seq[last])].iter())
             .copied();
-        let best = self.best_insertion(
+        let best = pl.best_insertion(
             seq,
             pos,
             near,
             (i, last),
-            head,
+            self.head,
             &end,
             (ei, xl),
             gain,
-            |q, rev| Self::may_move(seq, pos, (i, last), q, rev, prec, node),
+            |q, rev| Planner::may_move(seq, pos, (i, last), q, rev, prec, &node),
         );
-        let Some((_, q, rev)) = best else {
-            return false;
+        let Some((cost, q, rev)) = best else {
+            return 0.0;
         };
-        Self::place_run(seq, pos, awake, (i, last), q, node, |run| {
-            if rev {
-                run.reverse();
-                for u in run {
-                    self.flip(u);
+        self.save(i.min(q), (last + 1).max(q));
+        Planner::place_run(
+            self.seq,
+            &mut self.pos,
+            &mut self.awake,
+            (i, last),
+            q,
+            &node,
+            |run| {
+                if rev {
+                    run.reverse();
+                    for u in run {
+                        pl.flip(u);
+                    }
                 }
-            }
-        });
-        true
+            },
+        );
+        gain - cost
     }
 
     /// Travel saved by taking seq[i..=last] out of the joined tour (the
     /// legs into and out of it, less the leg that replaces them), mm.
-    fn removal_gain(&self, seq: &[Unit], i: usize, last: usize, head: Point) -> f64 {
+    fn removal_gain(&self, i: usize, last: usize) -> f64 {
+        let (pl, seq) = (self.pl, &*self.seq);
         let end = End { via: &[], to: None };
-        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
-        let (ei, xl) = (self.entry(&seq[i]), self.exit(&seq[last]));
-        x.distance(ei) + self.succ(seq, last, xl, &end) - self.succ(seq, last, x, &end)
+        let x = if i == 0 {
+            self.head
+        } else {
+            pl.exit(&seq[i - 1])
+        };
+        let (ei, xl) = (pl.entry(&seq[i]), pl.exit(&seq[last]));
+        x.distance(ei) + pl.succ(seq, last, xl, &end) - pl.succ(seq, last, x, &end)
     }
 
+    /// Tries to move the closed path at seq[i] between two paths near any
+    /// of its vertices, entered at the vertex that suits the new place
+    /// best; returns the travel saved, mm (0 if it did not move).
+    fn move_closed(&mut self, i: usize) -> f64 {
+        let (pl, seq, pos, prec) = (self.pl, &*self.seq, &self.pos, self.prec);
+        let near = &self.wide[node(&seq[i])];
+        if near.is_empty() {
+            return 0.0;
+        }
+        let end = End { via: &[], to: None };
+        let pts = &pl.nodes[node(&seq[i])].pts;
+        let gain = self.removal_gain(i, i);
+        if gain <= GAIN_MM {
+            return 0.0;
+        }
+        let mut best: Option<(f64, usize, usize)> = None;
+        for &v in near {
+            let p = pos[v];
+            for q in [p, p + 1] {
+                if q == i || q == i + 1 {
+                    continue;
+                }
+                let a = if q == 0 {
+                    self.head
+                } else {
+                    pl.exit(&seq[q - 1])
+                };
+                let b = seq.get(q).map(|u| pl.entry(u));
+                let to_b = |from: Point| b.map_or_else(|| end.cost(from), |b| from.distance(b));
+                let base = to_b(a);
+                let mut here: Option<(f64, usize)> = None;
+                for (vi, &pt) in pts.iter().enumerate() {
+                    let cost = a.distance(pt) + to_b(pt) - base;
+                    if here.is_none_or(|(c, _)| cost < c) {
+                        here = Some((cost, vi));
+                    }
+                }
+                let Some((cost, vi)) = here else { continue };
+                if gain - cost > GAIN_MM
+                    && best.is_none_or(|(c, _, _)| cost < c)
+                    && Planner::may_move(seq, pos, (i, i), q, false, prec, &node)
+                {
+                    best = Some((cost, q, vi));
+                }
+            }
+        }
+        let Some((cost, q, vi)) = best else {
+            return 0.0;
+        };
+        self.save(i.min(q), (i + 1).max(q));
+        Planner::place_run(
+            self.seq,
+            &mut self.pos,
+            &mut self.awake,
+            (i, i),
+            q,
+            &node,
+            |run| {
+                if let Unit::Node { e, .. } = &mut run[0] {
+                    *e = vi;
+                }
+            },
+        );
+        gain - cost
+    }
+
+    /// Re-picks the entry of the closed path at seq[p] between its
+    /// neighbours; returns the travel saved, mm (0 if it kept its entry).
+    fn repick_at(&mut self, p: usize) -> f64 {
+        let (pl, seq) = (self.pl, &*self.seq);
+        let Unit::Node { node: k, e } = seq[p] else {
+            return 0.0;
+        };
+        let nd = &pl.nodes[k];
+        if !nd.closed {
+            return 0.0;
+        }
+        let prev = if p == 0 {
+            self.head
+        } else {
+            pl.exit(&seq[p - 1])
+        };
+        let next = seq.get(p + 1).map(|u| pl.entry(u));
+        let cost = |q: Point| prev.distance(q) + next.map_or(0.0, |x| q.distance(x));
+        let mut best = (cost(nd.pts[e]), e);
+        let was = best.0;
+        for (v, &q) in nd.pts.iter().enumerate() {
+            let c = cost(q);
+            if c < best.0 - GAIN_MM {
+                best = (c, v);
+            }
+        }
+        if best.1 == e {
+            return 0.0;
+        }
+        self.save(p, p + 1);
+        self.seq[p] = Unit::Node { node: k, e: best.1 };
+        self.awake.wake(self.seq, p, &node);
+        self.awake.wake(self.seq, p + 1, &node);
+        was - best.0
+    }
+}
+
+impl Planner<'_> {
     /// Moves the run seq[i..=last] to before position `q` (outside the
     /// run), lets `fix` change it in its new place (reverse it, pick its
     /// entry), renumbers `pos` over the stretch that moved, and wakes the
@@ -375,65 +718,6 @@ impl Planner<'_> {
         // Where the run was: the leg that closed the gap now leads into
         // `i` (forward move) or `last + 1` (backward move).
         awake.wake(seq, if q > last { i } else { last + 1 }, node);
-    }
-
-    /// Tries to move the closed path at seq[i] between two paths near any
-    /// of its vertices (`near`), entered at the vertex that suits the new
-    /// place best; returns whether it moved.
-    #[allow(clippy::too_many_arguments)]
-    fn move_closed(
-        &self,
-        seq: &mut [Unit],
-        pos: &mut [usize],
-        awake: &mut Awake,
-        near: &[usize],
-        i: usize,
-        head: Point,
-        prec: &Prec,
-        node: &dyn Fn(&Unit) -> usize,
-    ) -> bool {
-        let end = End { via: &[], to: None };
-        let pts = &self.nodes[node(&seq[i])].pts;
-        let gain = self.removal_gain(seq, i, i, head);
-        if gain <= GAIN_MM {
-            return false;
-        }
-        let mut best: Option<(f64, usize, usize)> = None;
-        for &v in near {
-            let p = pos[v];
-            for q in [p, p + 1] {
-                if q == i || q == i + 1 {
-                    continue;
-                }
-                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
-                let b = seq.get(q).map(|u| self.entry(u));
-                let to_b = |from: Point| b.map_or_else(|| end.cost(from), |b| from.distance(b));
-                let base = to_b(a);
-                let mut here: Option<(f64, usize)> = None;
-                for (vi, &pt) in pts.iter().enumerate() {
-                    let cost = a.distance(pt) + to_b(pt) - base;
-                    if here.is_none_or(|(c, _)| cost < c) {
-                        here = Some((cost, vi));
-                    }
-                }
-                let Some((cost, vi)) = here else { continue };
-                if gain - cost > GAIN_MM
-                    && best.is_none_or(|(c, _, _)| cost < c)
-                    && Self::may_move(seq, pos, (i, i), q, false, prec, node)
-                {
-                    best = Some((cost, q, vi));
-                }
-            }
-        }
-        let Some((_, q, vi)) = best else {
-            return false;
-        };
-        Self::place_run(seq, pos, awake, (i, i), q, node, |run| {
-            if let Unit::Node { e, .. } = &mut run[0] {
-                *e = vi;
-            }
-        });
-        true
     }
 
     /// Whether moving the run seq[i..=last] to before position `q`, the

@@ -362,11 +362,11 @@ fn the_reference_plans_travel_what_the_report_says() {
     };
     for (profile, n, want) in [
         ("plain", 1, [364.335, 437.930, 114.150]),
-        ("laser", 1, [556.804, 669.998, 255.526]),
-        ("laser", 6, [3742.770, 4585.943, 1509.905]),
+        ("laser", 1, [556.209, 669.998, 255.526]),
+        ("laser", 6, [3628.687, 4585.943, 1509.905]),
         // Scores and marks before any cut.
-        ("blade", 1, [842.101, 1040.401, 294.295]),
-        ("tabbed", 1, [609.234, 733.148, 408.751]),
+        ("blade", 1, [835.880, 1040.401, 294.295]),
+        ("tabbed", 1, [598.919, 733.148, 408.751]),
     ] {
         let refs: Vec<&Sheet> = copies.iter().take(n).collect();
         let prof = if profile == "tabbed" {
@@ -508,9 +508,9 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // Twenty-four (3,552 paths) take the search into rounds where only
     // the paths by a changed leg are looked at.
     for (n, stock, want) in [
-        (3, (300.0, 300.0), [1788.920, 2084.122, 748.973]),
-        (8, (600.0, 400.0), [5126.896, 5902.752, 1984.111]),
-        (24, (1000.0, 600.0), [14445.326, 16458.872, 5941.414]),
+        (3, (300.0, 300.0), [1746.035, 2084.122, 748.973]),
+        (8, (600.0, 400.0), [4962.046, 5902.752, 1984.111]),
+        (24, (1000.0, 600.0), [13965.107, 16458.872, 5941.414]),
     ] {
         let panel =
             crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
@@ -723,4 +723,175 @@ fn a_run_holding_a_pair_moves_whole_only_the_way_it_runs() {
     // Paths outside the pair go anywhere, either way.
     assert!(may((4, 5), 0, true));
     assert!(may((3, 3), 0, false));
+}
+
+/// Scattered parts for the joined search: each an open dash (a score)
+/// and a closed square around it that must run after it (the pair as
+/// `Prec` gives it), in nearest-neighbour-free order: part `k`'s two
+/// paths are nodes `2k` and `2k + 1`.
+fn scattered_pairs(parts: usize, seed: u64) -> (Vec<Node>, global::Prec) {
+    let mut next = xorshift(seed);
+    let mut nodes = Vec::new();
+    let mut later = vec![Vec::new(); 2 * parts];
+    let mut earlier = vec![Vec::new(); 2 * parts];
+    for k in 0..parts {
+        let (x, y) = (400.0 * next(), 400.0 * next());
+        nodes.push(Node {
+            pts: vec![Point::new(x + 2.0, y + 5.0), Point::new(x + 8.0, y + 5.0)],
+            closed: false,
+            phase: 1,
+            parent: None,
+            member_of: None,
+            holders: Vec::new(),
+        });
+        nodes.push(Node {
+            pts: Contour::rect(x, y, 10.0, 10.0)
+                .vertices
+                .iter()
+                .map(|v| v.p)
+                .collect(),
+            closed: true,
+            phase: 1,
+            parent: None,
+            member_of: None,
+            holders: Vec::new(),
+        });
+        later[2 * k].push(2 * k + 1);
+        earlier[2 * k + 1].push(2 * k);
+    }
+    (nodes, global::Prec { later, earlier })
+}
+
+/// Whether every path runs once and each dash before its square.
+fn keeps_pairs(seq: &[Unit], prec: &global::Prec) -> bool {
+    let mut pos = vec![usize::MAX; prec.later.len()];
+    for (p, u) in seq.iter().enumerate() {
+        pos[node_of(u)] = p;
+    }
+    !pos.contains(&usize::MAX)
+        && seq.len() == pos.len()
+        && (0..pos.len()).all(|k| prec.later[k].iter().all(|&m| pos[k] < pos[m]))
+}
+
+/// The kicks after the rounds: the tour never gets longer, every pair
+/// holds, the same tour and seed give the same result, and on scattered
+/// parts they find what the rounds did not.
+#[test]
+fn kicks_never_lengthen_the_tour_and_keep_every_pair() {
+    use super::global::Search;
+    let head = Point::ZERO;
+    let mut shorter = 0;
+    for seed in 1..=12u64 {
+        let (nodes, prec) = scattered_pairs(40, seed * 0x9e37_79b9);
+        let pl = Planner {
+            nodes: &nodes,
+            conts: &[],
+        };
+        // Each part's dash, then its square: a valid tour to start from.
+        let mut seq: Vec<Unit> = (0..nodes.len())
+            .map(|node| Unit::Node { node, e: 0 })
+            .collect();
+        let mut s = Search::new(&pl, &prec, head, &mut seq);
+        s.rounds();
+        drop(s);
+        let after_rounds = pl.travel(&seq, head);
+        let mut again = seq.clone();
+        let mut s = Search::new(&pl, &prec, head, &mut seq);
+        s.kicks(400);
+        drop(s);
+        let after_kicks = pl.travel(&seq, head);
+        assert!(
+            after_kicks <= after_rounds + 1e-9,
+            "{seed}: {after_kicks} > {after_rounds}"
+        );
+        assert!(keeps_pairs(&seq, &prec), "seed {seed}");
+        let mut s = Search::new(&pl, &prec, head, &mut again);
+        s.kicks(400);
+        drop(s);
+        let same = seq.iter().zip(&again).all(|(a, b)| {
+            node_of(a) == node_of(b)
+                && matches!((a, b), (Unit::Node { e: x, .. }, Unit::Node { e: y, .. }) if x == y)
+        });
+        assert!(same, "seed {seed}: kicks drawn differently");
+        if after_kicks < after_rounds - 1.0 {
+            shorter += 1;
+        }
+    }
+    assert!(
+        shorter >= 10,
+        "{shorter} of 12 tours shortened by more than 1 mm"
+    );
+}
+
+/// A kick that does not pay is taken back exactly: the kick, and every
+/// move the search made after it, undone last first, leave the tour and
+/// the positions as they were.
+#[test]
+fn a_kick_taken_back_leaves_the_tour_as_it_was() {
+    use super::global::Search;
+    let head = Point::ZERO;
+    let (nodes, prec) = scattered_pairs(30, 7);
+    let pl = Planner {
+        nodes: &nodes,
+        conts: &[],
+    };
+    let mut seq: Vec<Unit> = (0..nodes.len())
+        .map(|node| Unit::Node { node, e: 0 })
+        .collect();
+    let mut s = Search::new(&pl, &prec, head, &mut seq);
+    s.rounds();
+    let was: Vec<(usize, usize)> = s
+        .seq
+        .iter()
+        .map(|u| match *u {
+            Unit::Node { node, e } => (node, e),
+            Unit::Block { .. } => unreachable!(),
+        })
+        .collect();
+    let travel = pl.travel(s.seq, head);
+    let mut moved = 0;
+    for a in (0..40).step_by(3) {
+        s.undo.on = true;
+        s.undo.saved.clear();
+        let Some(added) = s.kick(a, 4, 5) else {
+            continue;
+        };
+        let gain = s.descend();
+        // The kick and the search after it changed the tour.
+        assert!(s.undo.saved.len() >= 2 || added.abs() < 1e-9);
+        let changed = pl.travel(s.seq, head);
+        assert!((changed - (travel + added - gain)).abs() < 1e-6, "{a}");
+        moved += s.undo.saved.len();
+        s.take_back();
+        let now: Vec<(usize, usize)> = s
+            .seq
+            .iter()
+            .map(|u| match *u {
+                Unit::Node { node, e } => (node, e),
+                Unit::Block { .. } => unreachable!(),
+            })
+            .collect();
+        assert_eq!(now, was, "kick at {a}");
+        for (p, u) in s.seq.iter().enumerate() {
+            assert_eq!(s.pos[node_of(u)], p, "kick at {a}");
+        }
+    }
+    assert!(moved > 10, "{moved}");
+}
+
+/// One kick for every two paths of the joined tour, at most 4,000.
+#[test]
+fn the_kicks_grow_with_the_tour_up_to_a_cap() {
+    use super::global::kicks_for;
+    for (n, want) in [
+        (0, 0),
+        (1, 0),
+        (7, 3),
+        (148, 74),
+        (7_400, 3_700),
+        (8_001, 4_000),
+        (74_000, 4_000),
+    ] {
+        assert_eq!(kicks_for(n), want, "{n}");
+    }
 }
