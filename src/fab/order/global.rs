@@ -50,6 +50,12 @@ const KICK_EVERY: usize = 2;
 /// Kicks on a large sheet at most, so that the time they take stops
 /// growing with the sheet.
 const KICKS_MAX: usize = 4000;
+/// Paths per piece of the tour that the kicks work on at once, at most.
+/// A piece's moves stay in it, which costs travel where the tour passes
+/// one place twice: the 50-copy panel (7,400 paths) in one piece ends at
+/// 27.71 m, in two at 27.78 m, in four at 27.97 m; 50 copies in a grid
+/// lose nothing (31.01 to 31.06 m in two pieces, at half the time).
+const PIECE: usize = 8000;
 
 /// Which paths a round of the joined search looks at ("don't look
 /// bits"): the first round looks at every path; each later one only at
@@ -169,8 +175,12 @@ pub(super) struct Search<'s, 'p> {
     pl: &'s Planner<'p>,
     prec: &'s Prec,
     head: Point,
+    /// Where the tour goes after its last path (the entry of the path
+    /// that follows this piece of a longer tour), or `None`: a free end.
+    tail: Option<Point>,
     pub(super) seq: &'s mut [Unit],
-    /// By node: its position in `seq`.
+    /// By node: its position in `seq` (`usize::MAX` for a node outside
+    /// it).
     pub(super) pos: Vec<usize>,
     /// By node: the nearest paths.
     nbrs: Vec<Vec<usize>>,
@@ -188,10 +198,41 @@ impl Planner<'_> {
         if seq.len() < 3 {
             return;
         }
-        let kicks = kicks_for(seq.len());
-        let mut s = Search::new(self, prec, head, seq);
-        s.rounds();
-        s.kicks(kicks);
+        Search::new(self, prec, head, None, seq).rounds();
+        self.kick_pieces(seq, head, prec, PIECE);
+    }
+
+    /// The kicks on pieces of the tour at once, on all cores: pieces of
+    /// at most `piece` paths ([`PIECE`]), with one path pinned between each two. A
+    /// piece runs from the pinned path before it (or the head) to the
+    /// entry of the one after it (or a free end), so the moves in a piece
+    /// see every leg they change, and the pieces never touch. The pieces
+    /// depend on the tour's length alone, so the result does not depend on
+    /// the threads. A pair across pieces keeps its order, since no path
+    /// leaves its piece; a move in a piece that would carry a path back
+    /// past what it must follow in an earlier piece is refused, as that
+    /// path's position there is unknown.
+    pub(super) fn kick_pieces(&self, seq: &mut [Unit], head: Point, prec: &Prec, piece: usize) {
+        use rayon::prelude::*;
+        let n = seq.len();
+        let pieces = n.div_ceil(piece).max(1);
+        let kicks = kicks_for(n) / pieces;
+        let len = n.div_ceil(pieces);
+        let mut work: Vec<(&mut [Unit], Point, Option<Point>)> = Vec::with_capacity(pieces);
+        let (mut rest, mut from) = (seq, head);
+        while rest.len() > len {
+            let (piece, after) = rest.split_at_mut(len - 1);
+            let (pin, after) = after.split_at_mut(1);
+            work.push((piece, from, Some(self.entry(&pin[0]))));
+            from = self.exit(&pin[0]);
+            rest = after;
+        }
+        work.push((rest, from, None));
+        work.into_par_iter().for_each(|(piece, from, tail)| {
+            if piece.len() >= 3 {
+                Search::new(self, prec, from, tail, piece).kicks(kicks);
+            }
+        });
     }
 }
 
@@ -200,13 +241,12 @@ pub(super) fn kicks_for(n: usize) -> usize {
     (n / KICK_EVERY).min(KICKS_MAX)
 }
 
-impl Planner<'_> {}
-
 impl<'s, 'p> Search<'s, 'p> {
     pub(super) fn new(
         pl: &'s Planner<'p>,
         prec: &'s Prec,
         head: Point,
+        tail: Option<Point>,
         seq: &'s mut [Unit],
     ) -> Self {
         let n = seq.len();
@@ -265,6 +305,7 @@ impl<'s, 'p> Search<'s, 'p> {
             pl,
             prec,
             head,
+            tail,
             seq,
             pos,
             nbrs,
@@ -274,11 +315,19 @@ impl<'s, 'p> Search<'s, 'p> {
         }
     }
 
+    /// What the tour's last path moves on to.
+    fn end(&self) -> End<'static> {
+        End {
+            via: &[],
+            to: self.tail,
+        }
+    }
+
     /// Rounds over the tour until no move pays: 2-opt, Or-opt, closed
     /// paths moved whole, entries re-picked.
     pub(super) fn rounds(&mut self) {
         let n = self.seq.len();
-        let end = End { via: &[], to: None };
+        let end = self.end();
         for round in 0..GLOBAL_ROUNDS {
             if round > 0 && !self.awake.turn() {
                 break;
@@ -375,7 +424,11 @@ impl<'s, 'p> Search<'s, 'p> {
         } else {
             pl.exit(&seq[a - 1])
         };
-        let to_c = |from: Point| seq.get(c).map_or(0.0, |u| from.distance(pl.entry(u)));
+        let end = self.end();
+        let to_c = |from: Point| {
+            seq.get(c)
+                .map_or_else(|| end.cost(from), |u| from.distance(pl.entry(u)))
+        };
         let (xb, xc) = (pl.exit(&seq[b - 1]), pl.exit(&seq[c - 1]));
         let (ea, eb) = (pl.entry(&seq[a]), pl.entry(&seq[b]));
         let old = x.distance(ea) + xb.distance(eb) + to_c(xc);
@@ -467,7 +520,7 @@ impl<'s, 'p> Search<'s, 'p> {
     /// seq[i], or whose path is near seq[i-1]. Returns the travel saved.
     fn two_opt(&mut self, i: usize) -> f64 {
         let (pl, seq, pos) = (self.pl, &*self.seq, &self.pos);
-        let end = End { via: &[], to: None };
+        let end = self.end();
         let x = if i == 0 {
             self.head
         } else {
@@ -521,7 +574,7 @@ impl<'s, 'p> Search<'s, 'p> {
     /// Tries to move seq[i..i+len] next to a neighbour, keeping the
     /// precedence; returns the travel saved, mm (0 if it did not move).
     fn or_move(&mut self, i: usize, len: usize) -> f64 {
-        let end = End { via: &[], to: None };
+        let end = self.end();
         let (pl, seq, pos, prec) = (self.pl, &*self.seq, &self.pos, self.prec);
         let last = i + len - 1;
         let (ei, xl) = (pl.entry(&seq[i]), pl.exit(&seq[last]));
@@ -572,7 +625,7 @@ impl<'s, 'p> Search<'s, 'p> {
     /// legs into and out of it, less the leg that replaces them), mm.
     fn removal_gain(&self, i: usize, last: usize) -> f64 {
         let (pl, seq) = (self.pl, &*self.seq);
-        let end = End { via: &[], to: None };
+        let end = self.end();
         let x = if i == 0 {
             self.head
         } else {
@@ -591,7 +644,7 @@ impl<'s, 'p> Search<'s, 'p> {
         if near.is_empty() {
             return 0.0;
         }
-        let end = End { via: &[], to: None };
+        let end = self.end();
         let pts = &pl.nodes[node(&seq[i])].pts;
         let gain = self.removal_gain(i, i);
         if gain <= GAIN_MM {
@@ -665,7 +718,9 @@ impl<'s, 'p> Search<'s, 'p> {
             pl.exit(&seq[p - 1])
         };
         let next = seq.get(p + 1).map(|u| pl.entry(u));
-        let cost = |q: Point| prev.distance(q) + next.map_or(0.0, |x| q.distance(x));
+        let end = self.end();
+        let cost =
+            |q: Point| prev.distance(q) + next.map_or_else(|| end.cost(q), |x| q.distance(x));
         let mut best = (cost(nd.pts[e]), e);
         let was = best.0;
         for (v, &q) in nd.pts.iter().enumerate() {

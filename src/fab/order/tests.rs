@@ -362,11 +362,11 @@ fn the_reference_plans_travel_what_the_report_says() {
     };
     for (profile, n, want) in [
         ("plain", 1, [364.335, 437.930, 114.150]),
-        ("laser", 1, [556.209, 669.998, 255.526]),
-        ("laser", 6, [3628.687, 4585.943, 1509.905]),
+        ("laser", 1, [556.391, 669.998, 255.526]),
+        ("laser", 6, [3635.080, 4585.943, 1509.905]),
         // Scores and marks before any cut.
         ("blade", 1, [835.880, 1040.401, 294.295]),
-        ("tabbed", 1, [598.919, 733.148, 408.751]),
+        ("tabbed", 1, [597.811, 733.148, 408.751]),
     ] {
         let refs: Vec<&Sheet> = copies.iter().take(n).collect();
         let prof = if profile == "tabbed" {
@@ -508,9 +508,9 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // Twenty-four (3,552 paths) take the search into rounds where only
     // the paths by a changed leg are looked at.
     for (n, stock, want) in [
-        (3, (300.0, 300.0), [1746.035, 2084.122, 748.973]),
-        (8, (600.0, 400.0), [4962.046, 5902.752, 1984.111]),
-        (24, (1000.0, 600.0), [13965.107, 16458.872, 5941.414]),
+        (3, (300.0, 300.0), [1669.404, 2084.122, 748.973]),
+        (8, (600.0, 400.0), [4887.121, 5902.752, 1984.111]),
+        (24, (1000.0, 600.0), [14043.430, 16458.872, 5941.414]),
     ] {
         let panel =
             crate::panel::place_shapes(std::slice::from_ref(&sheet), n, stock, 3.0).unwrap();
@@ -791,12 +791,12 @@ fn kicks_never_lengthen_the_tour_and_keep_every_pair() {
         let mut seq: Vec<Unit> = (0..nodes.len())
             .map(|node| Unit::Node { node, e: 0 })
             .collect();
-        let mut s = Search::new(&pl, &prec, head, &mut seq);
+        let mut s = Search::new(&pl, &prec, head, None, &mut seq);
         s.rounds();
         drop(s);
         let after_rounds = pl.travel(&seq, head);
         let mut again = seq.clone();
-        let mut s = Search::new(&pl, &prec, head, &mut seq);
+        let mut s = Search::new(&pl, &prec, head, None, &mut seq);
         s.kicks(400);
         drop(s);
         let after_kicks = pl.travel(&seq, head);
@@ -805,7 +805,7 @@ fn kicks_never_lengthen_the_tour_and_keep_every_pair() {
             "{seed}: {after_kicks} > {after_rounds}"
         );
         assert!(keeps_pairs(&seq, &prec), "seed {seed}");
-        let mut s = Search::new(&pl, &prec, head, &mut again);
+        let mut s = Search::new(&pl, &prec, head, None, &mut again);
         s.kicks(400);
         drop(s);
         let same = seq.iter().zip(&again).all(|(a, b)| {
@@ -838,7 +838,7 @@ fn a_kick_taken_back_leaves_the_tour_as_it_was() {
     let mut seq: Vec<Unit> = (0..nodes.len())
         .map(|node| Unit::Node { node, e: 0 })
         .collect();
-    let mut s = Search::new(&pl, &prec, head, &mut seq);
+    let mut s = Search::new(&pl, &prec, head, None, &mut seq);
     s.rounds();
     let was: Vec<(usize, usize)> = s
         .seq
@@ -894,4 +894,50 @@ fn the_kicks_grow_with_the_tour_up_to_a_cap() {
     ] {
         assert_eq!(kicks_for(n), want, "{n}");
     }
+}
+
+/// The kicks on pieces of a long tour: the paths pinned between the
+/// pieces stay where they were, no path leaves its piece, the tour gets
+/// no longer and every pair holds.
+#[test]
+fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
+    use super::global::Search;
+    let head = Point::ZERO;
+    let (nodes, prec) = scattered_pairs(60, 11);
+    let pl = Planner {
+        nodes: &nodes,
+        conts: &[],
+    };
+    let mut seq: Vec<Unit> = (0..nodes.len())
+        .map(|node| Unit::Node { node, e: 0 })
+        .collect();
+    Search::new(&pl, &prec, head, None, &mut seq).rounds();
+    let before = seq.clone();
+    let was = pl.travel(&seq, head);
+    // 120 paths in pieces of at most 30: 4 pieces of 29 paths, pinned at
+    // 29, 59 and 89.
+    pl.kick_pieces(&mut seq, head, &prec, 30);
+    let now = pl.travel(&seq, head);
+    assert!(now < was - 1.0, "{now} against {was}");
+    assert!(keeps_pairs(&seq, &prec));
+    for pin in [29, 59, 89] {
+        assert_eq!(node_of(&seq[pin]), node_of(&before[pin]), "pin {pin}");
+    }
+    for (lo, hi) in [(0, 29), (30, 59), (60, 89), (90, 120)] {
+        let mut a: Vec<usize> = seq[lo..hi].iter().map(node_of).collect();
+        let mut b: Vec<usize> = before[lo..hi].iter().map(node_of).collect();
+        a.sort_unstable();
+        b.sort_unstable();
+        assert_eq!(a, b, "piece {lo}..{hi}");
+    }
+    // Kicks were kept in more than one piece.
+    let key = |u: &Unit| match *u {
+        Unit::Node { node, e } => (node, e),
+        Unit::Block { .. } => unreachable!(),
+    };
+    let changed = [(0, 29), (30, 59), (60, 89), (90, 120)]
+        .iter()
+        .filter(|&&(lo, hi)| (lo..hi).any(|p| key(&seq[p]) != key(&before[p])))
+        .count();
+    assert!(changed >= 2, "{changed} pieces changed");
 }
