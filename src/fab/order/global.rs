@@ -47,6 +47,15 @@ const KICK_STRETCH: usize = 30;
 /// paths takes 2.9 % off the travel, every 2 paths 3.5 %, every path
 /// 4.0 %, two a path 4.5 %, each step doubling the time the kicks take.
 const KICK_EVERY: usize = 2;
+/// Kicks on a small sheet: this many per path, up to [`SMALL_KICKS`].
+/// They are cheap there and the tour is short, so each counts: one
+/// oscillator (148 paths) plans 556.4 mm with one kick for two paths,
+/// 549.7 mm with 500 kicks, 546.9 mm with 740 (5 a path) and no less with
+/// 2,000.
+const SMALL_KICKS_PER_PATH: usize = 5;
+/// Kicks on a small sheet at most (more than [`KICK_EVERY`] gives from
+/// 2,000 paths on).
+const SMALL_KICKS: usize = 1000;
 /// Kicks on a large sheet at most, so that the time they take stops
 /// growing with the sheet.
 const KICKS_MAX: usize = 4000;
@@ -238,7 +247,9 @@ impl Planner<'_> {
 
 /// Kicks for a joined tour of `n` paths.
 pub(super) fn kicks_for(n: usize) -> usize {
-    (n / KICK_EVERY).min(KICKS_MAX)
+    (n / KICK_EVERY)
+        .max((n * SMALL_KICKS_PER_PATH).min(SMALL_KICKS))
+        .min(KICKS_MAX)
 }
 
 impl<'s, 'p> Search<'s, 'p> {

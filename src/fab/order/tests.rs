@@ -362,11 +362,11 @@ fn the_reference_plans_travel_what_the_report_says() {
     };
     for (profile, n, want) in [
         ("plain", 1, [364.335, 437.930, 114.150]),
-        ("laser", 1, [556.391, 669.998, 255.526]),
-        ("laser", 6, [3635.080, 4585.943, 1509.905]),
+        ("laser", 1, [546.899, 669.998, 255.526]),
+        ("laser", 6, [3584.789, 4585.943, 1509.905]),
         // Scores and marks before any cut.
-        ("blade", 1, [835.880, 1040.401, 294.295]),
-        ("tabbed", 1, [597.811, 733.148, 408.751]),
+        ("blade", 1, [829.730, 1040.401, 294.295]),
+        ("tabbed", 1, [589.601, 733.148, 408.751]),
     ] {
         let refs: Vec<&Sheet> = copies.iter().take(n).collect();
         let prof = if profile == "tabbed" {
@@ -508,8 +508,8 @@ fn a_nested_panel_takes_the_tour_across_parts() {
     // Twenty-four (3,552 paths) take the search into rounds where only
     // the paths by a changed leg are looked at.
     for (n, stock, want) in [
-        (3, (300.0, 300.0), [1669.404, 2084.122, 748.973]),
-        (8, (600.0, 400.0), [4887.121, 5902.752, 1984.111]),
+        (3, (300.0, 300.0), [1613.780, 2084.122, 748.973]),
+        (8, (600.0, 400.0), [4872.910, 5902.752, 1984.111]),
         (24, (1000.0, 600.0), [14043.430, 16458.872, 5941.414]),
     ] {
         let panel =
@@ -879,15 +879,19 @@ fn a_kick_taken_back_leaves_the_tour_as_it_was() {
     assert!(moved > 10, "{moved}");
 }
 
-/// One kick for every two paths of the joined tour, at most 4,000.
+/// Five kicks a path on a small sheet, up to 1,000; one for every two
+/// paths on a large one, at most 4,000.
 #[test]
 fn the_kicks_grow_with_the_tour_up_to_a_cap() {
     use super::global::kicks_for;
     for (n, want) in [
         (0, 0),
-        (1, 0),
-        (7, 3),
-        (148, 74),
+        (1, 5),
+        (148, 740),
+        (199, 995),
+        (200, 1_000),
+        (2_000, 1_000),
+        (2_004, 1_002),
         (7_400, 3_700),
         (8_001, 4_000),
         (74_000, 4_000),
