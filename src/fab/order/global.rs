@@ -14,6 +14,11 @@
 //! shortens the travel and breaks no precedence pair. A pair is checked by
 //! positions: an item's outlines are the members of every container that
 //! holds it, and a move can only break pairs it carries across each other.
+//!
+//! After the rounds, kicks leave the local optimum they end in
+//! ([`Search::kicks`]): each swaps two short stretches of the tour, the
+//! moves then run around what changed, and the kick is kept only if the
+//! tour ends shorter, else taken back.
 
 use super::grid::Grid;
 use super::tour::Planner;

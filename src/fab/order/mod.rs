@@ -32,7 +32,9 @@
 //! nearest neighbour where a path is a candidate once everything that must
 //! run before it has run; then Or-opt and 2-opt over the joined tour that
 //! check the precedence pairs a move carries across each other
-//! (`global`). The two tours and the lower bound are built on the cores at
+//! (`global`); then kicks (an iterated local search: two stretches next
+//! to each other swapped, the moves around what changed, the kick kept
+//! only if the tour ends shorter), from a fixed seed. The two tours and the lower bound are built on the cores at
 //! once; the per-part tour is kept unless the joined one is shorter, and
 //! a kept per-part tour then gets the moves over the joined tour too
 //! (they take only gains; one oscillator: 567.4 to 556.8 mm). The
