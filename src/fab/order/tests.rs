@@ -905,6 +905,7 @@ fn the_kicks_grow_with_the_tour_up_to_a_cap() {
 /// no longer and every pair holds.
 #[test]
 fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
+    const PIECES_MM: f64 = 2500.970_735_822;
     use super::global::Search;
     let head = Point::ZERO;
     let (nodes, prec) = scattered_pairs(60, 11);
@@ -923,6 +924,9 @@ fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
     pl.kick_pieces(&mut seq, head, &prec, 30);
     let now = pl.travel(&seq, head);
     assert!(now < was - 1.0, "{now} against {was}");
+    // Pinned: the pieces, their kicks (kicks_for(120) = 600, 150 each)
+    // and their seeds give this tour and no other.
+    assert!((now - PIECES_MM).abs() < 1e-6, "{now}");
     assert!(keeps_pairs(&seq, &prec));
     for pin in [29, 59, 89] {
         assert_eq!(node_of(&seq[pin]), node_of(&before[pin]), "pin {pin}");
