@@ -905,7 +905,7 @@ fn the_kicks_grow_with_the_tour_up_to_a_cap() {
 /// no longer and every pair holds.
 #[test]
 fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
-    const PIECES_MM: f64 = 2500.970_735_822;
+    const PIECES_MM: f64 = 2_500.970_735_822;
     use super::global::Search;
     let head = Point::ZERO;
     let (nodes, prec) = scattered_pairs(60, 11);
