@@ -28,18 +28,16 @@
 //! vertex; open paths may run either way. Paths are oriented once, at the
 //! end: the search works on vertex indices, not copies.
 //!
-//! **Across parts.** A second tour is built over every path at once:
-//! nearest neighbour where a path is a candidate once everything that must
-//! run before it has run; then Or-opt and 2-opt over the joined tour that
-//! check the precedence pairs a move carries across each other
-//! (`global`); then kicks (an iterated local search: two stretches next
-//! to each other swapped, the moves around what changed, the kick kept
-//! only if the tour ends shorter), from a fixed seed. The two tours and the lower bound are built on the cores at
-//! once; the per-part tour is kept unless the joined one is shorter, and
-//! a kept per-part tour then gets the moves over the joined tour too
-//! (they take only gains; one oscillator: 567.4 to 556.8 mm). The
-//! joined nearest-neighbour tour, before its moves, is the report's
-//! baseline (`greedy_mm`).
+//! **Across parts.** A second tour over every path at once: nearest
+//! neighbour where a path is a candidate once all that must run before it
+//! has run; Or-opt and 2-opt over the joined tour, checking the precedence
+//! pairs a move carries across each other (`global`); then kicks (two
+//! stretches swapped, the moves around them, kept only if shorter; a fixed
+//! seed). The two tours and the bound are built on the cores at once; the
+//! per-part tour is kept unless the joined one is shorter, and then gets
+//! the moves and kicks across parts too (they take only gains; one
+//! oscillator: 567.4 to 546.9 mm). The joined nearest-neighbour tour,
+//! before its moves, is the report's baseline (`greedy_mm`).
 //!
 //! **Containment.** An item is under a closed cut contour when any of its
 //! probe points (its first segment's midpoint and every vertex) lies
