@@ -389,8 +389,8 @@ impl<'s, 'p> Search<'s, 'p> {
 
     /// Iterated local search: `count` kicks, each swapping two short
     /// stretches of the tour that lie next to each other (a double
-    /// bridge, which the moves cannot undo in one step), then the moves
-    /// around the legs it changed until none pays. A kick is kept only if
+    /// bridge: 2-opt cannot undo it, Or-opt only a stretch of 16 or
+    /// less), then the moves around its legs until none pays. Kept only if
     /// the tour ends shorter, else taken back, so the travel never grows.
     /// The kicks are drawn from a fixed seed: the same tour gives the same
     /// result.
