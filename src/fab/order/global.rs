@@ -451,9 +451,7 @@ impl<'s, 'p> Search<'s, 'p> {
         let new = x.distance(eb) + xc.distance(ea) + to_c(xb);
         self.save(a, c);
         self.seq[a..c].rotate_left(l1);
-        for p in a..c {
-            self.pos[node(&self.seq[p])] = p;
-        }
+        self.renumber(a, c);
         for p in [a, a + l2, c] {
             self.awake.wake(self.seq, p, &node);
         }
@@ -512,6 +510,28 @@ impl<'s, 'p> Search<'s, 'p> {
         self.repick_at(p)
     }
 
+    /// Moves the run seq[i..=last] to before position `q` with
+    /// [`Planner::place_run`], recording first the stretch it rewrites.
+    fn move_run(&mut self, (i, last): (usize, usize), q: usize, fix: impl FnOnce(&mut [Unit])) {
+        self.save(i.min(q), (last + 1).max(q));
+        Planner::place_run(
+            self.seq,
+            &mut self.pos,
+            &mut self.awake,
+            (i, last),
+            q,
+            &node,
+            fix,
+        );
+    }
+
+    /// Sets the positions of the paths in seq[lo..hi].
+    fn renumber(&mut self, lo: usize, hi: usize) {
+        for p in lo..hi {
+            self.pos[node(&self.seq[p])] = p;
+        }
+    }
+
     /// Records seq[lo..hi] before a move rewrites it (while a kick is on
     /// trial).
     fn save(&mut self, lo: usize, hi: usize) {
@@ -525,9 +545,7 @@ impl<'s, 'p> Search<'s, 'p> {
         while let Some((lo, run)) = self.undo.saved.pop() {
             let hi = lo + run.len();
             self.seq[lo..hi].copy_from_slice(&run);
-            for p in lo..hi {
-                self.pos[node(&self.seq[p])] = p;
-            }
+            self.renumber(lo, hi);
         }
     }
 
@@ -617,23 +635,14 @@ impl<'s, 'p> Search<'s, 'p> {
         let Some((cost, q, rev)) = best else {
             return 0.0;
         };
-        self.save(i.min(q), (last + 1).max(q));
-        Planner::place_run(
-            self.seq,
-            &mut self.pos,
-            &mut self.awake,
-            (i, last),
-            q,
-            &node,
-            |run| {
-                if rev {
-                    run.reverse();
-                    for u in run {
-                        pl.flip(u);
-                    }
+        self.move_run((i, last), q, |run| {
+            if rev {
+                run.reverse();
+                for u in run {
+                    pl.flip(u);
                 }
-            },
-        );
+            }
+        });
         gain - cost
     }
 
@@ -700,20 +709,11 @@ impl<'s, 'p> Search<'s, 'p> {
         let Some((cost, q, vi)) = best else {
             return 0.0;
         };
-        self.save(i.min(q), (i + 1).max(q));
-        Planner::place_run(
-            self.seq,
-            &mut self.pos,
-            &mut self.awake,
-            (i, i),
-            q,
-            &node,
-            |run| {
-                if let Unit::Node { e, .. } = &mut run[0] {
-                    *e = vi;
-                }
-            },
-        );
+        self.move_run((i, i), q, |run| {
+            if let Unit::Node { e, .. } = &mut run[0] {
+                *e = vi;
+            }
+        });
         gain - cost
     }
 

@@ -621,6 +621,21 @@ fn node_of(u: &Unit) -> usize {
     }
 }
 
+/// A tour unit as (node, entry).
+fn key_of(u: &Unit) -> (usize, usize) {
+    match *u {
+        Unit::Node { node, e } => (node, e),
+        Unit::Block { .. } => unreachable!("the joined tour holds paths only"),
+    }
+}
+
+/// Every node of `nodes` in turn, each entered at its first point.
+fn in_turn(nodes: &[Node]) -> Vec<Unit> {
+    (0..nodes.len())
+        .map(|node| Unit::Node { node, e: 0 })
+        .collect()
+}
+
 /// The joined search's don't-look bits: a leg wakes the two paths it
 /// joins, for the rest of the round and the next; a new round looks only
 /// at what the round before woke.
@@ -788,9 +803,7 @@ fn kicks_never_lengthen_the_tour_and_keep_every_pair() {
             conts: &[],
         };
         // Each part's dash, then its square: a valid tour to start from.
-        let mut seq: Vec<Unit> = (0..nodes.len())
-            .map(|node| Unit::Node { node, e: 0 })
-            .collect();
+        let mut seq = in_turn(&nodes);
         let mut s = Search::new(&pl, &prec, head, None, &mut seq);
         s.rounds();
         drop(s);
@@ -808,10 +821,7 @@ fn kicks_never_lengthen_the_tour_and_keep_every_pair() {
         let mut s = Search::new(&pl, &prec, head, None, &mut again);
         s.kicks(400);
         drop(s);
-        let same = seq.iter().zip(&again).all(|(a, b)| {
-            node_of(a) == node_of(b)
-                && matches!((a, b), (Unit::Node { e: x, .. }, Unit::Node { e: y, .. }) if x == y)
-        });
+        let same = seq.iter().zip(&again).all(|(a, b)| key_of(a) == key_of(b));
         assert!(same, "seed {seed}: kicks drawn differently");
         if after_kicks < after_rounds - 1.0 {
             shorter += 1;
@@ -835,19 +845,10 @@ fn a_kick_taken_back_leaves_the_tour_as_it_was() {
         nodes: &nodes,
         conts: &[],
     };
-    let mut seq: Vec<Unit> = (0..nodes.len())
-        .map(|node| Unit::Node { node, e: 0 })
-        .collect();
+    let mut seq = in_turn(&nodes);
     let mut s = Search::new(&pl, &prec, head, None, &mut seq);
     s.rounds();
-    let was: Vec<(usize, usize)> = s
-        .seq
-        .iter()
-        .map(|u| match *u {
-            Unit::Node { node, e } => (node, e),
-            Unit::Block { .. } => unreachable!(),
-        })
-        .collect();
+    let was: Vec<(usize, usize)> = s.seq.iter().map(key_of).collect();
     let travel = pl.travel(s.seq, head);
     let mut moved = 0;
     for a in (0..40).step_by(3) {
@@ -863,14 +864,7 @@ fn a_kick_taken_back_leaves_the_tour_as_it_was() {
         assert!((changed - (travel + added - gain)).abs() < 1e-6, "{a}");
         moved += s.undo.saved.len();
         s.take_back();
-        let now: Vec<(usize, usize)> = s
-            .seq
-            .iter()
-            .map(|u| match *u {
-                Unit::Node { node, e } => (node, e),
-                Unit::Block { .. } => unreachable!(),
-            })
-            .collect();
+        let now: Vec<(usize, usize)> = s.seq.iter().map(key_of).collect();
         assert_eq!(now, was, "kick at {a}");
         for (p, u) in s.seq.iter().enumerate() {
             assert_eq!(s.pos[node_of(u)], p, "kick at {a}");
@@ -913,9 +907,7 @@ fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
         nodes: &nodes,
         conts: &[],
     };
-    let mut seq: Vec<Unit> = (0..nodes.len())
-        .map(|node| Unit::Node { node, e: 0 })
-        .collect();
+    let mut seq = in_turn(&nodes);
     Search::new(&pl, &prec, head, None, &mut seq).rounds();
     let before = seq.clone();
     let was = pl.travel(&seq, head);
@@ -939,13 +931,9 @@ fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
         assert_eq!(a, b, "piece {lo}..{hi}");
     }
     // Kicks were kept in more than one piece.
-    let key = |u: &Unit| match *u {
-        Unit::Node { node, e } => (node, e),
-        Unit::Block { .. } => unreachable!(),
-    };
     let changed = [(0, 29), (30, 59), (60, 89), (90, 120)]
         .iter()
-        .filter(|&&(lo, hi)| (lo..hi).any(|p| key(&seq[p]) != key(&before[p])))
+        .filter(|&&(lo, hi)| (lo..hi).any(|p| key_of(&seq[p]) != key_of(&before[p])))
         .count();
     assert!(changed >= 2, "{changed} pieces changed");
 }
