@@ -58,7 +58,7 @@ mod tests;
 
 pub use rect::place;
 pub use render::{render, stale_files};
-pub use shape::place_shapes;
+pub use shape::{place_shapes, SEARCH_BUDGET};
 
 impl Panel {
     /// A panel of these stock sheets, its utilisation the film area of all

@@ -13,7 +13,7 @@
 //! parent is the smallest closed cut contour around it). The tour is built
 //! level by level: the children of a contour (leaf items, and nested
 //! contours with their own contents as blocks) are ordered by nearest
-//! neighbour from the head (a grid of entry points, [`grid`]), then
+//! neighbour from the head (a grid of entry points, `grid`), then
 //! improved by 2-opt and Or-opt moves drawn from neighbour lists (the
 //! nearest units by R-tree), and each closed contour's entry vertex is
 //! re-picked between its neighbours. A level runs from the head towards
