@@ -1,4 +1,4 @@
-//! Numbers in sweep tables: the standard formatter's digits, through ryu.
+//! Numbers in sweep tables: the standard formatter's digits, through zmij.
 
 use std::fmt::Write as _;
 
@@ -32,18 +32,19 @@ pub(super) fn tie_free(v: f64) -> bool {
 }
 
 /// Appends `v` exactly as `format!("{v}")` would (shortest round-trip
-/// digits, never an exponent), through ryu: the standard formatter is the
-/// slowest part of a million-row table. ryu gives the same shortest
-/// digits; only its notation differs (`1.0`, `1e-7`), which is rewritten
-/// here (tested against the standard formatter).
+/// digits, never an exponent), through zmij: the standard formatter is the
+/// slowest part of a million-row table. zmij (the formatter serde_json
+/// uses, so already built) gives the same shortest digits; only its
+/// notation differs (`1.0`, `1e-07`), which is rewritten here (tested
+/// against the standard formatter).
 pub(super) fn num(s: &mut String, v: f64) {
     if !v.is_finite() || !tie_free(v) {
         let _ = write!(s, "{v}");
         return;
     }
-    let mut b = ryu::Buffer::new();
+    let mut b = zmij::Buffer::new();
     let r = b.format_finite(v);
-    // ryu's exponent, if any, is one of its last five bytes (`e-324` is
+    // zmij's exponent, if any, is one of its last five bytes (`e-324` is
     // the longest): scanned by byte, since `str::find` with a char sets
     // up a searcher that costs more than the whole number.
     let tail = r.len().saturating_sub(5);
