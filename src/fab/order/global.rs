@@ -200,7 +200,7 @@ pub(super) struct Search<'s, 'p> {
     nbrs: Vec<Vec<usize>>,
     /// By node of a closed path: the paths near any of its vertices.
     wide: Vec<Vec<usize>>,
-    awake: Awake,
+    pub(super) awake: Awake,
     pub(super) undo: Undo,
 }
 

@@ -937,3 +937,61 @@ fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
         .count();
     assert!(changed >= 2, "{changed} pieces changed");
 }
+
+/// After a kick only the woken paths are looked at, so a run that ends at
+/// the woken path must be tried too, even when it starts at the tour's
+/// first path: here two far paths run first, and the one move that pays
+/// from the second of them is carrying both to the end.
+#[test]
+fn a_woken_path_carries_the_run_that_ends_at_it_from_the_tour_start() {
+    use super::global::{Prec, Search};
+    let dash = |x: f64, y: f64| Node {
+        pts: vec![Point::new(x, y), Point::new(x, y)],
+        closed: false,
+        phase: 1,
+        parent: None,
+        member_of: None,
+        holders: Vec::new(),
+    };
+    // Two far dashes, then four near the head in a column: every near
+    // dash is about as far from the far ones, so no reversal pays.
+    let nodes = vec![
+        dash(100.0, 0.0),
+        dash(101.0, 0.0),
+        dash(1.0, -1.5),
+        dash(1.0, -0.5),
+        dash(1.0, 0.5),
+        dash(1.0, 1.5),
+    ];
+    // The first far dash runs before the second (as a hole before its
+    // outline), so no move may carry the second alone or turn the two
+    // round: only the run of both can go.
+    let mut prec = Prec {
+        later: vec![Vec::new(); nodes.len()],
+        earlier: vec![Vec::new(); nodes.len()],
+    };
+    prec.later[0].push(1);
+    prec.earlier[1].push(0);
+    let pl = Planner {
+        nodes: &nodes,
+        conts: &[],
+    };
+    let head = Point::ZERO;
+    let mut seq = in_turn(&nodes);
+    let before = pl.travel(&seq, head);
+    let mut s = Search::new(&pl, &prec, head, None, &mut seq);
+    // Only the second far dash awake, as a kick leaves it.
+    s.awake.now.fill(false);
+    s.awake.queue.clear();
+    s.awake.next[1] = true;
+    s.awake.queue.push(1);
+    let gain = s.descend();
+    let order: Vec<usize> = s.seq.iter().map(node_of).collect();
+    let after = pl.travel(&seq, head);
+    assert!(
+        (before - after - gain).abs() < 1e-9,
+        "{before} {after} {gain}"
+    );
+    assert!(gain > 90.0, "{gain}: {order:?}");
+    assert_eq!(&order[..4], &[2, 3, 4, 5], "{order:?}");
+}
