@@ -35,8 +35,8 @@ pub(super) fn tie_free(v: f64) -> bool {
 /// digits, never an exponent), through zmij: the standard formatter is the
 /// slowest part of a million-row table. zmij (the formatter serde_json
 /// uses, so already built) gives the same shortest digits; only its
-/// notation differs (`1.0`, `1e-07`), which is rewritten here (tested
-/// against the standard formatter).
+/// notation differs (`1.0`, `1e-7`, `1e+16`), which is rewritten here
+/// (tested against the standard formatter).
 pub(super) fn num(s: &mut String, v: f64) {
     if !v.is_finite() || !tie_free(v) {
         let _ = write!(s, "{v}");
