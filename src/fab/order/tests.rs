@@ -945,6 +945,7 @@ fn kicks_on_pieces_keep_the_pinned_paths_and_every_pair() {
 #[test]
 fn a_woken_path_carries_the_run_that_ends_at_it_from_the_tour_start() {
     use super::global::{Prec, Search};
+    // A dash of no length: entering it at either end is the same.
     let dash = |x: f64, y: f64| Node {
         pts: vec![Point::new(x, y), Point::new(x, y)],
         closed: false,
