@@ -435,11 +435,7 @@ impl<'s, 'p> Search<'s, 'p> {
         if !keeps {
             return None;
         }
-        let x = if a == 0 {
-            self.head
-        } else {
-            pl.exit(&seq[a - 1])
-        };
+        let x = pl.exit_before(seq, a, self.head);
         let end = self.end();
         let to_c = |from: Point| {
             seq.get(c)
@@ -555,11 +551,7 @@ impl<'s, 'p> Search<'s, 'p> {
     fn two_opt(&mut self, i: usize) -> f64 {
         let (pl, seq, pos) = (self.pl, &*self.seq, &self.pos);
         let end = self.end();
-        let x = if i == 0 {
-            self.head
-        } else {
-            pl.exit(&seq[i - 1])
-        };
+        let x = pl.exit_before(seq, i, self.head);
         let ei = pl.entry(&seq[i]);
         // Where seq[i]'s neighbours stand, one back (the reversal then
         // ends before them), and where seq[i-1]'s stand.
@@ -651,11 +643,7 @@ impl<'s, 'p> Search<'s, 'p> {
     fn removal_gain(&self, i: usize, last: usize) -> f64 {
         let (pl, seq) = (self.pl, &*self.seq);
         let end = self.end();
-        let x = if i == 0 {
-            self.head
-        } else {
-            pl.exit(&seq[i - 1])
-        };
+        let x = pl.exit_before(seq, i, self.head);
         let (ei, xl) = (pl.entry(&seq[i]), pl.exit(&seq[last]));
         x.distance(ei) + pl.succ(seq, last, xl, &end) - pl.succ(seq, last, x, &end)
     }
@@ -682,11 +670,7 @@ impl<'s, 'p> Search<'s, 'p> {
                 if q == i || q == i + 1 {
                     continue;
                 }
-                let a = if q == 0 {
-                    self.head
-                } else {
-                    pl.exit(&seq[q - 1])
-                };
+                let a = pl.exit_before(seq, q, self.head);
                 let b = seq.get(q).map(|u| pl.entry(u));
                 let to_b = |from: Point| b.map_or_else(|| end.cost(from), |b| from.distance(b));
                 let base = to_b(a);
@@ -728,11 +712,7 @@ impl<'s, 'p> Search<'s, 'p> {
         if !nd.closed {
             return 0.0;
         }
-        let prev = if p == 0 {
-            self.head
-        } else {
-            pl.exit(&seq[p - 1])
-        };
+        let prev = pl.exit_before(seq, p, self.head);
         let next = seq.get(p + 1).map(|u| pl.entry(u));
         let end = self.end();
         let cost =

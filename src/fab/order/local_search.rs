@@ -62,7 +62,7 @@ impl Planner<'_> {
             // 2-opt: reverse seq[i..=j] (j == i flips one open path).
             let mut i = 0;
             while i < n {
-                let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+                let x = self.exit_before(seq, i, head);
                 let from_prev = if i == 0 {
                     &head_nbrs
                 } else {
@@ -153,7 +153,7 @@ impl Planner<'_> {
                 if q >= i && q <= last + 1 {
                     continue;
                 }
-                let a = if q == 0 { head } else { self.exit(&seq[q - 1]) };
+                let a = self.exit_before(seq, q, head);
                 let to_b = |from: Point| match seq.get(q) {
                     Some(u) => from.distance(self.entry(u)),
                     None => end.cost(from),
@@ -190,7 +190,7 @@ impl Planner<'_> {
     ) -> bool {
         let n = seq.len();
         let last = i + len - 1;
-        let x = if i == 0 { head } else { self.exit(&seq[i - 1]) };
+        let x = self.exit_before(seq, i, head);
         let (ei, xl) = (self.entry(&seq[i]), self.exit(&seq[last]));
         let gain = x.distance(ei) + self.succ(seq, last, xl, end) - self.succ(seq, last, x, end);
         if gain <= GAIN_MM {
@@ -234,7 +234,7 @@ impl Planner<'_> {
     pub(super) fn repick(&self, seq: &mut [Unit], head: Point, end: &End) -> bool {
         let mut changed = false;
         for p in 0..seq.len() {
-            let prev = if p == 0 { head } else { self.exit(&seq[p - 1]) };
+            let prev = self.exit_before(seq, p, head);
             let next = seq.get(p + 1).map(|u| self.entry(u));
             if let Unit::Node { node, e } = &mut seq[p] {
                 let n = &self.nodes[*node];

@@ -32,6 +32,16 @@ impl Planner<'_> {
         }
     }
 
+    /// Where a tour starting at `head` stands before position `i` of
+    /// `seq`: the exit of the unit before it, or `head` at the start.
+    pub(super) fn exit_before(&self, seq: &[Unit], i: usize, head: Point) -> Point {
+        if i == 0 {
+            head
+        } else {
+            self.exit(&seq[i - 1])
+        }
+    }
+
     /// A point standing for the unit in neighbour lists.
     pub(super) fn rep(&self, u: &Unit) -> Point {
         match *u {
