@@ -1,9 +1,11 @@
 //! True-shape placement on an occupancy raster.
 //!
-//! Why not jagua-rs: its current release needs Rust 1.90 (cutfold
-//! promises 1.88) and works on its own problem instances; and exact
-//! polygon tests (i_overlay) per candidate position are too slow for a
-//! bottom-left search over every position. Instead each part's film
+//! Why not jagua-rs: its items are simple polygons without holes (2.0:
+//! `SPolygon`, and its importer refuses an item with holes), so no part
+//! could sit in another part's cut-out; its release also needs Rust 1.90
+//! (cutfold promises 1.88). Exact polygon tests (i_overlay) per
+//! candidate position are too slow for a bottom-left search over every
+//! position. Instead each part's film
 //! (faces less holes and openings, so other parts can sit in its
 //! cut-outs) is rasterised conservatively at [`CELL_MM`]: a cell is taken
 //! when its centre lies within half the clearance plus half a cell
