@@ -176,7 +176,7 @@ fn two_dimensional_sweep() {
     ];
     let rows = cutfold::study::sweep(&s, &vary, &|_| {}).unwrap();
     assert_eq!(rows.len(), 9);
-    assert_eq!(rows[1].values, vec![0.58, 70.0]);
+    assert_eq!(rows[1].values[..], [0.58, 70.0]);
     // Longer actuator, shorter period (k falls with length).
     assert!(rows[2].t_osc_s.unwrap() < rows[0].t_osc_s.unwrap());
 }

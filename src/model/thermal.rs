@@ -351,86 +351,88 @@ pub fn symmetric_leftover_half_s(x: f64, tau_s: f64, tau_cool_s: f64) -> Option<
     Some(-tau_s * u.ln())
 }
 
-/// Convergence test for [`root`]: the bracket narrower than 1e-14 of its
-/// scale, or an exact zero.
-struct Tol {
-    scale: f64,
-}
-
-impl roots::Convergency<f64> for Tol {
-    fn is_root_found(&mut self, y: f64) -> bool {
-        y == 0.0
-    }
-    fn is_converged(&mut self, a: f64, b: f64) -> bool {
-        (a - b).abs() <= 1e-14 * self.scale
-    }
-    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
-        iter >= 200
-    }
-}
-
-/// Brent's method (the roots crate) on a bracket `[lo, hi]` whose ends
-/// have opposite signs.
+/// Brent's method on a bracket `[lo, hi]` whose ends have opposite
+/// signs: the bracket narrower than 1e-14 of its scale, or an exact zero;
+/// at most 200 steps.
 pub fn root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
-    root_with(Memo::new(f), lo, hi)
+    root_known(lo, f(lo), hi, f(hi), f)
 }
 
 /// [`root`] when `f(lo) = f_lo` and `f(hi) = f_hi` are already known (the
 /// caller tested the bracket): those are not evaluated again.
 pub fn root_known(lo: f64, f_lo: f64, hi: f64, f_hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
-    let mut memo = Memo::new(f);
-    memo.remember(lo, f_lo);
-    memo.remember(hi, f_hi);
-    root_with(memo, lo, hi)
+    brent(lo, f_lo, hi, f_hi, f, lo.abs().max(hi.abs()).max(1e-300)).filter(|x| x.is_finite())
 }
 
-fn root_with<F: Fn(f64) -> f64>(mut memo: Memo<F>, lo: f64, hi: f64) -> Option<f64> {
-    let mut tol = Tol {
-        scale: lo.abs().max(hi.abs()).max(1e-300),
+/// The roots crate's `find_root_brent` (0.0.8), step for step and
+/// operation for operation, so the same bits (tested against it), for
+/// `f64` alone with the tolerance inline. Written out because the crate's
+/// step evaluates the kept end of the bracket again every step and calls
+/// the tolerance through a trait object; in a sweep, where half the time
+/// is this root, those were 14 % of its instructions.
+fn brent(
+    lo: f64,
+    f_lo: f64,
+    hi: f64,
+    f_hi: f64,
+    f: impl Fn(f64) -> f64,
+    scale: f64,
+) -> Option<f64> {
+    // The point with the larger |f| first.
+    let arrange = |a: f64, ya: f64, b: f64, yb: f64| {
+        if ya.abs() > yb.abs() {
+            (a, ya, b, yb)
+        } else {
+            (b, yb, a, ya)
+        }
     };
-    roots::find_root_brent(lo, hi, |x| memo.call(x), &mut tol)
-        .ok()
-        .filter(|x| x.is_finite())
-}
-
-/// The last few values of a pure function. The roots crate's Brent step
-/// evaluates the kept bracket end again every iteration (and both ends at
-/// the start); answering those from here halves the evaluations of the
-/// model's root (a sweep spends most of its time there) and gives the same
-/// bits, since `f` is deterministic.
-struct Memo<F> {
-    f: F,
-    /// (argument bits, value), the newest at `next - 1`.
-    seen: [(u64, f64); 4],
-    filled: usize,
-    next: usize,
-}
-
-impl<F: Fn(f64) -> f64> Memo<F> {
-    fn new(f: F) -> Self {
-        Memo {
-            f,
-            seen: [(0, 0.0); 4],
-            filled: 0,
-            next: 0,
+    let converged = |a: f64, b: f64| (a - b).abs() <= 1e-14 * scale;
+    let (mut a, mut ya, mut b, mut yb) = arrange(lo, f_lo, hi, f_hi);
+    if ya * yb > 0.0 {
+        return None;
+    }
+    let (mut c, mut yc, mut d) = (a, ya, a);
+    let mut flag = true;
+    for _ in 0..200 {
+        if ya == 0.0 {
+            return Some(a);
         }
-    }
-
-    fn remember(&mut self, x: f64, y: f64) {
-        self.seen[self.next] = (x.to_bits(), y);
-        self.next = (self.next + 1) % self.seen.len();
-        self.filled = (self.filled + 1).min(self.seen.len());
-    }
-
-    fn call(&mut self, x: f64) -> f64 {
-        let bits = x.to_bits();
-        if let Some(&(_, y)) = self.seen[..self.filled].iter().find(|(b, _)| *b == bits) {
-            return y;
+        if yb == 0.0 {
+            return Some(b);
         }
-        let y = (self.f)(x);
-        self.remember(x, y);
-        y
+        if converged(a, b) {
+            return Some(c);
+        }
+        // Inverse quadratic interpolation, or the secant.
+        let mut s = if ya != yc && yb != yc {
+            a * yb * yc / ((ya - yb) * (ya - yc))
+                + b * ya * yc / ((yb - ya) * (yb - yc))
+                + c * ya * yb / ((yc - ya) * (yc - yb))
+        } else {
+            b - yb * (b - a) / (yb - ya)
+        };
+        let cond1 = (s - b) * (s - (3.0 * a + b) / 4.0) > 0.0;
+        let cond2 = flag && (s - b).abs() >= (b - c).abs() / 2.0;
+        let cond3 = !flag && (s - b).abs() >= (c - d).abs() / 2.0;
+        let cond4 = flag && converged(b, c);
+        let cond5 = !flag && converged(c, d);
+        if cond1 || cond2 || cond3 || cond4 || cond5 {
+            s = (a + b) / 2.0;
+            flag = true;
+        } else {
+            flag = false;
+        }
+        let ys = f(s);
+        d = c;
+        c = b;
+        yc = yb;
+        (a, ya, b, yb) = if ya * ys < 0.0 {
+            arrange(a, ya, s, ys)
+        } else {
+            arrange(s, ys, b, yb)
+        };
     }
+    None
 }
 
 #[cfg(test)]
@@ -447,6 +449,79 @@ mod tests {
             lambda_w_per_c: 2.31e-2,
             alpha_per_c: 0.0,
             tau_cool_s: 2.99e-2 / 2.31e-2,
+        }
+    }
+
+    /// The roots crate's Brent step with the tolerance cutfold used with
+    /// it before writing the step out.
+    fn crate_root(lo: f64, hi: f64, f: impl Fn(f64) -> f64) -> Option<f64> {
+        struct Tol(f64);
+        impl roots::Convergency<f64> for Tol {
+            fn is_root_found(&mut self, y: f64) -> bool {
+                y == 0.0
+            }
+            fn is_converged(&mut self, a: f64, b: f64) -> bool {
+                (a - b).abs() <= 1e-14 * self.0
+            }
+            fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
+                iter >= 200
+            }
+        }
+        let mut tol = Tol(lo.abs().max(hi.abs()).max(1e-300));
+        roots::find_root_brent(lo, hi, f, &mut tol)
+            .ok()
+            .filter(|x| x.is_finite())
+    }
+
+    #[test]
+    fn the_written_out_brent_step_gives_the_crate_s_bits() {
+        let mut rng = fastrand::Rng::with_seed(13);
+        let mut found = 0;
+        for _ in 0..2000 {
+            let r = rng.f64() * 2.0 - 0.5;
+            let (lo, hi) = (-rng.f64(), 1.0 + rng.f64() * 3.0);
+            let k = 1.0 + rng.f64() * 20.0;
+            let fs: [&dyn Fn(f64) -> f64; 5] = [
+                &|x| (x - r) * (x * x + 1.0),
+                &|x| (x * k).cos() - x + r,
+                &|x| (x - r).powi(3),
+                &|x| if x < r { -1.0 } else { 2.0 },
+                // As the model's: a pull after a cooling, and back.
+                &|x| {
+                    let g = |c: f64| k * ((3.0 - 2.0 * (-c / 7.0).exp()) / 1.5).ln();
+                    g(g(x.abs()) + r) - x
+                },
+            ];
+            for f in fs {
+                let want = crate_root(lo, hi, f);
+                let got = root(lo, hi, f);
+                assert_eq!(
+                    got.map(f64::to_bits),
+                    want.map(f64::to_bits),
+                    "[{lo}, {hi}], r {r}, k {k}: {got:?} against {want:?}"
+                );
+                found += usize::from(got.is_some());
+            }
+        }
+        // Most brackets hold a root, so the steps themselves were compared.
+        assert!(found > 6000, "{found} roots");
+        // The model's own root, over the reference design's currents.
+        let a = reference();
+        for i in 0..400 {
+            let current_a = 0.5 + i as f64 * 0.0025;
+            let law = a.current_law(current_a);
+            let th = a.theta_for_c(1.0);
+            let h = |t: f64| {
+                let pull = |c: f64| a.pull_from_warm_s(&law, 1.0, c).unwrap_or(f64::NAN);
+                pull(pull(t)) - t
+            };
+            let t_max = a.heat_time_s(&law, 0.0, th).unwrap_or(1.0);
+            let (lo, hi) = (t_max * 1e-9, t_max);
+            assert_eq!(
+                root(lo, hi, h).map(f64::to_bits),
+                crate_root(lo, hi, h).map(f64::to_bits),
+                "{current_a} A"
+            );
         }
     }
 

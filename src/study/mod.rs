@@ -484,8 +484,10 @@ impl Vary {
 /// One row of a sweep.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Row {
-    /// Values of the varied keys, in `--vary` order.
-    pub values: Vec<f64>,
+    /// Values of the varied keys, in `--vary` order (held in the row
+    /// itself up to two keys: a sweep of a million points allocates
+    /// nothing per point).
+    pub values: smallvec::SmallVec<[f64; 2]>,
     /// Predicted period, s.
     pub t_osc_s: Option<f64>,
     /// Whether it oscillates.
@@ -555,7 +557,7 @@ pub fn sweep_chunks(
             let v = vary[0].value(n);
             check_value(&vary[0].key, v)?;
             inp.current_a = v;
-            return Ok(row(vec![v], model::outcome(inp)));
+            return Ok(row(smallvec::smallvec![v], model::outcome(inp)));
         }
         let mut rest = n;
         let mut values = Vec::with_capacity(vary.len());
@@ -569,7 +571,7 @@ pub fn sweep_chunks(
         values.reverse();
         pairs.reverse();
         let p = study.evaluate(&pairs, false)?;
-        Ok(row(values, p.outcome()))
+        Ok(row(values.into(), p.outcome()))
     };
     let chunk = |from: usize| -> Result<Vec<Row>, Error> {
         let end = (from + SWEEP_CHUNK).min(total);
@@ -598,7 +600,7 @@ pub fn sweep_chunks(
     Ok(())
 }
 
-fn row(values: Vec<f64>, p: model::Outcome) -> Row {
+fn row(values: smallvec::SmallVec<[f64; 2]>, p: model::Outcome) -> Row {
     Row {
         values,
         t_osc_s: p.t_osc_s,
