@@ -505,6 +505,17 @@ mod tests {
         }
         // Most brackets hold a root, so the steps themselves were compared.
         assert!(found > 6000, "{found} roots");
+        // A root exactly at an end of the bracket is that end.
+        let ends: [(f64, f64, &dyn Fn(f64) -> f64); 3] = [
+            (0.0, 1.0, &|x| x),
+            (0.0, 1.0, &|x| x - 1.0),
+            (-2.0, 0.0, &|x| x * x * x),
+        ];
+        for (lo, hi, f) in ends {
+            let want = crate_root(lo, hi, f);
+            assert!(want.is_some());
+            assert_eq!(root(lo, hi, f).map(f64::to_bits), want.map(f64::to_bits));
+        }
         // The model's own root, over the reference design's currents.
         let a = reference();
         for i in 0..400 {
