@@ -367,9 +367,10 @@ pub fn root_known(lo: f64, f_lo: f64, hi: f64, f_hi: f64, f: impl Fn(f64) -> f64
 /// The roots crate's `find_root_brent` (0.0.8), step for step and
 /// operation for operation, so the same bits (tested against it), for
 /// `f64` alone with the tolerance inline. Written out because the crate's
-/// step evaluates the kept end of the bracket again every step and calls
-/// the tolerance through a trait object; in a sweep, where half the time
-/// is this root, those were 14 % of its instructions.
+/// step evaluates the kept end of the bracket again every step (cutfold
+/// answered those from a memo) and calls the tolerance through a trait
+/// object; in a sweep, where half the time is this root, those were 14 %
+/// of the sweep's instructions.
 fn brent(
     lo: f64,
     f_lo: f64,
@@ -401,6 +402,8 @@ fn brent(
             return Some(b);
         }
         if converged(a, b) {
+            // The crate answers with `c` (the end `b` held a step ago),
+            // not `b`: kept, for the same bits.
             return Some(c);
         }
         // Inverse quadratic interpolation, or the secant.
