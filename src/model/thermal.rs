@@ -508,17 +508,26 @@ mod tests {
         }
         // Most brackets hold a root, so the steps themselves were compared.
         assert!(found > 6000, "{found} roots");
+        // Ends of equal |f| (f(±1) = ±1) are taken in the crate's order:
+        // the steps after depend on it.
+        for _ in 0..2000 {
+            let (r, q) = (rng.f64() * 1.8 - 0.9, rng.f64() * 3.0);
+            let f = |x: f64| x * x * x + r * (x * x - 1.0) + q * (x.sin() - x * 1f64.sin());
+            assert_eq!(
+                root(-1.0, 1.0, f).map(f64::to_bits),
+                crate_root(-1.0, 1.0, f).map(f64::to_bits),
+                "r {r}, q {q}"
+            );
+        }
         // A root exactly at an end of the bracket is that end.
-        let ends: [(f64, f64, &dyn Fn(f64) -> f64); 3] = [
-            (0.0, 1.0, &|x| x),
-            (0.0, 1.0, &|x| x - 1.0),
-            (-2.0, 0.0, &|x| x * x * x),
-        ];
-        for (lo, hi, f) in ends {
+        let at_an_end = |lo: f64, hi: f64, f: &dyn Fn(f64) -> f64| {
             let want = crate_root(lo, hi, f);
             assert!(want.is_some());
             assert_eq!(root(lo, hi, f).map(f64::to_bits), want.map(f64::to_bits));
-        }
+        };
+        at_an_end(0.0, 1.0, &|x| x);
+        at_an_end(0.0, 1.0, &|x| x - 1.0);
+        at_an_end(-2.0, 0.0, &|x| x * x * x);
         // The model's own root, over the reference design's currents.
         let a = reference();
         for i in 0..400 {
