@@ -530,6 +530,7 @@ mod tests {
         at_an_end(-2.0, 0.0, &|x| x * x * x);
         // The model's own root, over the reference design's currents.
         let a = reference();
+        let mut steady = 0;
         for i in 0..400 {
             let current_a = 0.5 + i as f64 * 0.0025;
             let law = a.current_law(current_a);
@@ -540,12 +541,17 @@ mod tests {
             };
             let t_max = a.heat_time_s(&law, 0.0, th).unwrap_or(1.0);
             let (lo, hi) = (t_max * 1e-9, t_max);
+            let got = root(lo, hi, h);
             assert_eq!(
-                root(lo, hi, h).map(f64::to_bits),
+                got.map(f64::to_bits),
                 crate_root(lo, hi, h).map(f64::to_bits),
                 "{current_a} A"
             );
+            steady += usize::from(got.is_some());
         }
+        // About a quarter of these currents (102) have a steady state to
+        // find, so the model's steps themselves were compared.
+        assert!(steady > 80, "{steady} steady states");
     }
 
     #[test]
