@@ -560,18 +560,15 @@ pub fn sweep_chunks(
             return Ok(row(smallvec::smallvec![v], model::outcome(inp)));
         }
         let mut rest = n;
-        let mut values = Vec::with_capacity(vary.len());
         let mut pairs = Vec::with_capacity(vary.len());
         for (v, &d) in vary.iter().zip(&dims).rev() {
             let k = rest % d;
             rest /= d;
-            values.push(v.value(k));
             pairs.push((v.key.clone(), v.value(k)));
         }
-        values.reverse();
         pairs.reverse();
         let p = study.evaluate(&pairs, false)?;
-        Ok(row(values.into(), p.outcome()))
+        Ok(row(pairs.iter().map(|&(_, v)| v).collect(), p.outcome()))
     };
     let chunk = |from: usize| -> Result<Vec<Row>, Error> {
         let end = (from + SWEEP_CHUNK).min(total);
